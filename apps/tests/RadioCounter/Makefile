@@ -1,0 +1,2 @@
+COMPONENT=RadioCounterAppC
+include ../../../support/make/Makerules

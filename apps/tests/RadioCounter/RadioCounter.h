@@ -1,0 +1,33 @@
+#ifndef RADIO_COUNTER_H
+#define RADIO_COUNTER_H
+
+/* Every mote broadcasts its counter on a timer and counts what it hears, as
+ * TinyOS's RadioCountToLeds does; it reports its tallies over serial. */
+
+enum {
+  AM_RADIO_COUNT_MSG = 6,
+  AM_RADIO_COUNT_REPORT = 7,
+};
+
+#ifndef RADIO_COUNT_PERIOD_MS
+#define RADIO_COUNT_PERIOD_MS 250
+#endif
+
+#ifndef RADIO_COUNT_REPORT_MS
+#define RADIO_COUNT_REPORT_MS 10240
+#endif
+
+typedef nx_struct radio_count_msg {
+  nx_uint16_t counter;
+} radio_count_msg_t;
+
+typedef nx_struct radio_count_report {
+  nx_uint16_t node;
+  nx_uint32_t sent;
+  nx_uint32_t send_failed;
+  nx_uint32_t received;
+  nx_uint16_t last_counter;
+  nx_uint16_t last_source;
+} radio_count_report_t;
+
+#endif

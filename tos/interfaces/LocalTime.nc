@@ -1,0 +1,5 @@
+#include "Timer.h"
+
+interface LocalTime<precision_tag> {
+  async command uint32_t get();
+}

@@ -1,0 +1,3 @@
+interface McuPowerState {
+  async command void update();
+}

@@ -1,0 +1,104 @@
+#include "Serial.h"
+
+/* Active messages over the serial link (dispatch id 0). Unlike TinyOS 2.1.2,
+ * which leaves them as found in the buffer, send stamps the source and group,
+ * so a capture names the mote that wrote it. Every received frame is for this
+ * mote (no address filtering on the serial link); acks are not offered. */
+module SerialActiveMessageP @safe() {
+  provides {
+    interface AMSend[am_id_t id];
+    interface Receive[am_id_t id];
+    interface Packet;
+    interface AMPacket;
+    interface PacketAcknowledgements;
+  }
+  uses {
+    interface SerialFrame;
+    interface ActiveMessageAddress;
+  }
+}
+implementation {
+  message_t rxBuffer;
+  message_t* rxMsg;        /* NULL until the first swap: rxBuffer */
+  message_t* txMsg;
+
+  serial_header_t* getHeader(message_t* msg) {
+    return (serial_header_t*)((uint8_t*)msg->data - sizeof(serial_header_t));
+  }
+
+  command error_t AMSend.send[am_id_t id](am_addr_t dest, message_t* msg, uint8_t len) {
+    serial_header_t* hdr = getHeader(msg);
+    error_t err;
+    if (txMsg != NULL)
+      return EBUSY;
+    if (len > call Packet.maxPayloadLength())
+      return ESIZE;
+    hdr->dest = dest;
+    hdr->src = call AMPacket.address();
+    hdr->length = len;
+    hdr->group = call AMPacket.localGroup();
+    hdr->type = id;
+    err = call SerialFrame.send(TOS_SERIAL_ACTIVE_MESSAGE_ID, (uint8_t*)hdr,
+                                sizeof(serial_header_t) + len);
+    if (err == SUCCESS)
+      txMsg = msg;
+    return err;
+  }
+
+  event void SerialFrame.sendDone(error_t error) {
+    message_t* msg = txMsg;
+    txMsg = NULL;
+    if (msg != NULL)
+      signal AMSend.sendDone[getHeader(msg)->type](msg, error);
+  }
+
+  command error_t AMSend.cancel[am_id_t id](message_t* msg) { return FAIL; }
+  command uint8_t AMSend.maxPayloadLength[am_id_t id]() { return call Packet.maxPayloadLength(); }
+  command void* AMSend.getPayload[am_id_t id](message_t* m, uint8_t len) {
+    return call Packet.getPayload(m, len);
+  }
+
+  event void SerialFrame.received(uint8_t dispatch, uint8_t* bytes, uint8_t len) {
+    serial_header_t* hdr;
+    if (rxMsg == NULL)
+      rxMsg = &rxBuffer;
+    if (dispatch != TOS_SERIAL_ACTIVE_MESSAGE_ID || len < sizeof(serial_header_t))
+      return;
+    if (len - sizeof(serial_header_t) > TOSH_DATA_LENGTH)
+      return;
+    hdr = getHeader(rxMsg);
+    memcpy(hdr, bytes, len);
+    if (hdr->length != len - sizeof(serial_header_t))
+      return;
+    rxMsg = signal Receive.receive[hdr->type](rxMsg, rxMsg->data, hdr->length);
+  }
+
+  command void Packet.clear(message_t* msg) { memset(getHeader(msg), 0, sizeof(serial_header_t)); }
+  command uint8_t Packet.payloadLength(message_t* msg) { return getHeader(msg)->length; }
+  command void Packet.setPayloadLength(message_t* msg, uint8_t len) { getHeader(msg)->length = len; }
+  command uint8_t Packet.maxPayloadLength() { return TOSH_DATA_LENGTH; }
+  command void* Packet.getPayload(message_t* msg, uint8_t len) {
+    return len <= TOSH_DATA_LENGTH ? (void*)msg->data : NULL;
+  }
+
+  command am_addr_t AMPacket.address() { return call ActiveMessageAddress.amAddress(); }
+  command am_addr_t AMPacket.destination(message_t* m) { return getHeader(m)->dest; }
+  command am_addr_t AMPacket.source(message_t* m) { return getHeader(m)->src; }
+  command void AMPacket.setDestination(message_t* m, am_addr_t a) { getHeader(m)->dest = a; }
+  command void AMPacket.setSource(message_t* m, am_addr_t a) { getHeader(m)->src = a; }
+  command bool AMPacket.isForMe(message_t* m) { return TRUE; }
+  command am_id_t AMPacket.type(message_t* m) { return getHeader(m)->type; }
+  command void AMPacket.setType(message_t* m, am_id_t t) { getHeader(m)->type = t; }
+  command am_group_t AMPacket.group(message_t* m) { return getHeader(m)->group; }
+  command void AMPacket.setGroup(message_t* m, am_group_t g) { getHeader(m)->group = g; }
+  command am_group_t AMPacket.localGroup() { return call ActiveMessageAddress.amGroup(); }
+
+  async command error_t PacketAcknowledgements.requestAck(message_t* m) { return FAIL; }
+  async command error_t PacketAcknowledgements.noAck(message_t* m) { return SUCCESS; }
+  async command bool PacketAcknowledgements.wasAcked(message_t* m) { return FALSE; }
+
+  async event void ActiveMessageAddress.changed() { }
+
+  default event void AMSend.sendDone[am_id_t id](message_t* m, error_t e) { }
+  default event message_t* Receive.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
+}

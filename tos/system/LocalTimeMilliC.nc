@@ -1,0 +1,7 @@
+configuration LocalTimeMilliC {
+  provides interface LocalTime<TMilli>;
+}
+implementation {
+  components HilTimerMilliC;
+  LocalTime = HilTimerMilliC;
+}

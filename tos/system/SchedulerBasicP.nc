@@ -1,0 +1,44 @@
+/* TEP 106 scheduler for a real MCU: tasks run to completion in FIFO order and
+ * the MCU sleeps when none is pending. */
+module SchedulerBasicP @safe() {
+  provides interface Scheduler;
+  provides interface TaskBasic[uint8_t id];
+  uses interface TaskQueue;
+  uses interface McuSleep;
+}
+implementation {
+  command void Scheduler.init() {
+    atomic call TaskQueue.init();
+  }
+
+  command bool Scheduler.runNextTask() {
+    uint8_t id;
+    atomic {
+      if (call TaskQueue.isEmpty())
+        return FALSE;
+      id = call TaskQueue.pop();
+    }
+    signal TaskBasic.runTask[id]();
+    return TRUE;
+  }
+
+  command void Scheduler.taskLoop() {
+    for (;;) {
+      uint8_t id;
+      atomic {
+        /* Sleep inside the atomic section: the MCU wakes on the interrupt that
+         * posts the next task, so no post slips between test and sleep. */
+        while (call TaskQueue.isEmpty())
+          call McuSleep.sleep();
+        id = call TaskQueue.pop();
+      }
+      signal TaskBasic.runTask[id]();
+    }
+  }
+
+  async command error_t TaskBasic.postTask[uint8_t id]() {
+    atomic return call TaskQueue.push(id) ? SUCCESS : EBUSY;
+  }
+
+  default event void TaskBasic.runTask[uint8_t id]() { }
+}

@@ -1,0 +1,248 @@
+/* The batch runner: one whole scenario in C, no Python between events.
+ *
+ *   simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]
+ *          [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]
+ *          [--trace FILE] [--per-mote] [--scenario FILE]
+ *
+ * Without --topology every mote hears every other (gain 0 dBm). --scenario
+ * reads the same options from a file, one `option value` a line. Results are
+ * printed one per line as `name: value`. */
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "sim_core.h"
+#include "sim_energy.h"
+#include "sim_radio.h"
+#include "sim_serial.h"
+
+typedef struct {
+  long motes;
+  double seconds;
+  unsigned long long seed;
+  int ideal;
+  const char *topology;
+  double loss;
+  double boot_spread;
+  const char *serial_dir;
+  const char *trace;
+  int per_mote;
+} options_t;
+
+static void usage_error(const char *fmt, const char *arg)
+{
+  fprintf(stderr, "simapp: error: ");
+  fprintf(stderr, fmt, arg);
+  fprintf(stderr, " (simapp --help lists the options)\n");
+  exit(2);
+}
+
+static double parse_number(const char *opt, const char *v, double lo, double hi)
+{
+  char *end;
+  errno = 0;
+  double x = strtod(v, &end);
+  if (errno || end == v || *end || !isfinite(x) || x < lo || x > hi) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "%s needs a number in [%g, %g], not '%%s'", opt, lo, hi);
+    usage_error(msg, v);
+  }
+  return x;
+}
+
+static void help(void)
+{
+  puts("usage: simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]\n"
+       "              [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]\n"
+       "              [--trace FILE] [--per-mote] [--scenario FILE]\n"
+       "Runs one scenario of this application in the simulator and prints `name: value` lines.");
+}
+
+static char *dup_str(const char *s)
+{
+  char *d = strdup(s);
+  if (!d) {
+    fprintf(stderr, "simapp: error: out of memory\n");
+    exit(1);
+  }
+  return d;
+}
+
+static void parse(options_t *o, int argc, char **argv, int from_file);
+
+static void read_scenario(options_t *o, const char *path)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    fprintf(stderr, "simapp: error: %s: %s\n", path, strerror(errno));
+    exit(2);
+  }
+  char line[1024];
+  while (fgets(line, sizeof line, f)) {
+    char *hash = strchr(line, '#');
+    if (hash)
+      *hash = 0;
+    char *args[3];
+    int n = 0;
+    for (char *t = strtok(line, " \t\r\n"); t && n < 3; t = strtok(NULL, " \t\r\n"))
+      args[n++] = t;
+    if (n == 0)
+      continue;
+    char opt[128];
+    snprintf(opt, sizeof opt, "--%s", args[0]);
+    char *argv[3] = { "simapp", dup_str(opt), n > 1 ? dup_str(args[1]) : NULL };
+    parse(o, n + 1, argv, 1);
+  }
+  fclose(f);
+}
+
+static void parse(options_t *o, int argc, char **argv, int from_file)
+{
+  for (int i = 1; i < argc; i++) {
+    const char *a = argv[i];
+    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+      help();
+      exit(0);
+    }
+    if (strcmp(a, "--per-mote") == 0) {
+      o->per_mote = 1;
+      continue;
+    }
+    if (i + 1 >= argc || !argv[i + 1])
+      usage_error("option '%s' needs a value", a);
+    const char *v = argv[++i];
+    if (strcmp(a, "--motes") == 0)
+      o->motes = (long)parse_number(a, v, 1, sim_app_max_motes());
+    else if (strcmp(a, "--seconds") == 0)
+      o->seconds = parse_number(a, v, 0, 1e7);
+    else if (strcmp(a, "--seed") == 0)
+      o->seed = (unsigned long long)parse_number(a, v, 0, 1.8e19);
+    else if (strcmp(a, "--channel") == 0) {
+      if (strcmp(v, "ideal") && strcmp(v, "radio"))
+        usage_error("--channel is 'radio' or 'ideal', not '%s'", v);
+      o->ideal = strcmp(v, "ideal") == 0;
+    } else if (strcmp(a, "--topology") == 0)
+      o->topology = v;
+    else if (strcmp(a, "--loss") == 0)
+      o->loss = parse_number(a, v, 0, 1);
+    else if (strcmp(a, "--boot-spread") == 0)
+      o->boot_spread = parse_number(a, v, 0, 1e6);
+    else if (strcmp(a, "--serial-dir") == 0)
+      o->serial_dir = v;
+    else if (strcmp(a, "--trace") == 0)
+      o->trace = v;
+    else if (strcmp(a, "--scenario") == 0 && !from_file)
+      read_scenario(o, v);
+    else
+      usage_error("unknown option '%s'", a);
+  }
+}
+
+static double wall_seconds(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+int main(int argc, char **argv)
+{
+  options_t o = { .motes = 2, .seconds = 60, .seed = 1, .boot_spread = 1.0 };
+  parse(&o, argc, argv, 0);
+
+  if (sim_init((int)o.motes)) {
+    fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+    return 2;
+  }
+  sim_seed(o.seed);
+  sim_radio_set_ideal(o.ideal);
+  FILE *trace = NULL;
+  if (o.trace) {
+    trace = fopen(o.trace, "w");
+    if (!trace) {
+      fprintf(stderr, "simapp: error: %s: %s\n", o.trace, strerror(errno));
+      return 2;
+    }
+    sim_trace_to(trace);
+  }
+  if (o.topology) {
+    if (sim_radio_load_topology(o.topology)) {
+      fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+      return 2;
+    }
+  } else {
+    for (int s = 0; s < o.motes; s++)
+      for (int d = 0; d < o.motes; d++)
+        if (s != d)
+          sim_radio_add(s, d, 0.0);
+  }
+  if (o.loss > 0)
+    for (int s = 0; s < o.motes; s++)
+      for (int d = 0; d < o.motes; d++)
+        if (sim_radio_connected(s, d))
+          sim_radio_set_loss(s, d, o.loss);
+
+  /* Staggered, non-round boot times, as TOSSIM scripts use. */
+  for (int m = 0; m < o.motes; m++)
+    sim_mote_boot_at(m, (sim_time_t)(sim_random_unit() * o.boot_spread * SIM_TICKS_PER_SEC));
+
+  double start = wall_seconds();
+  sim_run_until((sim_time_t)(o.seconds * SIM_TICKS_PER_SEC));
+  double wall = wall_seconds() - start;
+  uint64_t events = sim_events_run();
+
+  sim_radio_stats_t total = { 0 };
+  double joules = 0;
+  for (int m = 0; m < o.motes; m++) {
+    sim_radio_stats_t s;
+    sim_energy_report_t e;
+    sim_radio_stats(m, &s);
+    sim_energy_report(m, &e);
+    total.tx_packets += s.tx_packets;
+    total.rx_packets += s.rx_packets;
+    total.rx_collided += s.rx_collided;
+    total.rx_lost += s.rx_lost;
+    total.rx_missed += s.rx_missed;
+    total.congestion_backoffs += s.congestion_backoffs;
+    joules += e.total_j;
+    if (o.per_mote)
+      printf("mote %d: tx %llu rx %llu collided %llu lost %llu missed %llu energy_j %.6f\n", m,
+             (unsigned long long)s.tx_packets, (unsigned long long)s.rx_packets,
+             (unsigned long long)s.rx_collided, (unsigned long long)s.rx_lost,
+             (unsigned long long)s.rx_missed, e.total_j);
+    if (o.serial_dir) {
+      char path[4096];
+      size_t len;
+      const uint8_t *bytes = sim_serial_output(m, &len);
+      snprintf(path, sizeof path, "%s/mote-%d.bin", o.serial_dir, m);
+      FILE *f = fopen(path, "wb");
+      if (!f || (len && fwrite(bytes, 1, len, f) != len) || fclose(f)) {
+        fprintf(stderr, "simapp: error: cannot write %s: %s\n", path, strerror(errno));
+        return 1;
+      }
+    }
+  }
+  if (trace)
+    fclose(trace);
+
+  printf("motes: %ld\n", o.motes);
+  printf("seed: %llu\n", o.seed);
+  printf("channel: %s\n", o.ideal ? "ideal" : "radio");
+  printf("sim_seconds: %.6f\n", sim_time_seconds());
+  printf("events: %llu\n", (unsigned long long)events);
+  printf("wall_seconds: %.6f\n", wall);
+  printf("events_per_second: %.0f\n", wall > 0 ? events / wall : 0.0);
+  printf("sim_to_wall: %.1f\n", wall > 0 ? sim_time_seconds() / wall : 0.0);
+  printf("trace_hash: %016llx\n", (unsigned long long)sim_trace_hash());
+  printf("tx_packets: %llu\n", (unsigned long long)total.tx_packets);
+  printf("rx_packets: %llu\n", (unsigned long long)total.rx_packets);
+  printf("rx_collided: %llu\n", (unsigned long long)total.rx_collided);
+  printf("rx_lost: %llu\n", (unsigned long long)total.rx_lost);
+  printf("rx_missed: %llu\n", (unsigned long long)total.rx_missed);
+  printf("congestion_backoffs: %llu\n", (unsigned long long)total.congestion_backoffs);
+  printf("energy_joules_total: %.6f\n", joules);
+  return 0;
+}

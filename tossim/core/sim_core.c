@@ -1,0 +1,365 @@
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_core.h"
+#include "sim_energy.h"
+#include "sim_radio.h"
+#include "sim_serial.h"
+
+uint16_t sim_current_node;
+
+typedef struct {
+  uint8_t on;
+  uint8_t booted;
+  sim_time_t boot_time;
+  uint32_t clock_offset;
+  sim_event_t boot_event;
+} mote_t;
+
+static mote_t *motes;
+static int max_motes;
+
+static sim_event_t **heap;
+static size_t heap_len, heap_cap;
+static uint64_t next_seq;
+static sim_time_t now;
+static uint64_t events_run;
+static uint64_t trace_hash;
+static FILE *trace_file;
+static uint64_t rng_state;
+static uint64_t run_seed;
+static char last_error[512];
+
+#define FNV_OFFSET 1469598103934665603ULL
+#define FNV_PRIME 1099511628211ULL
+
+/* ---- errors ---------------------------------------------------------- */
+
+void sim_set_error(const char *fmt, ...)
+{
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(last_error, sizeof last_error, fmt, ap);
+  va_end(ap);
+}
+
+const char *sim_last_error(void) { return last_error; }
+
+/* ---- random stream (splitmix64) -------------------------------------- */
+
+static uint64_t splitmix64(uint64_t *state)
+{
+  uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+uint64_t sim_random64(void) { return splitmix64(&rng_state); }
+uint32_t sim_random32(void) { return (uint32_t)(sim_random64() >> 32); }
+double sim_random_unit(void) { return (double)(sim_random64() >> 11) * (1.0 / 9007199254740992.0); }
+
+uint16_t sim_mote_seed16(int mote)
+{
+  /* Independent of the order in which motes boot: a function of seed and id. */
+  uint64_t s = run_seed ^ (0xa5a5a5a5ULL * (uint64_t)(mote + 1));
+  return (uint16_t)(splitmix64(&s) >> 48);
+}
+
+void sim_seed(uint64_t seed)
+{
+  run_seed = seed;
+  rng_state = seed;
+}
+
+/* ---- set-up ------------------------------------------------------------ */
+
+int sim_init(int n)
+{
+  if (n <= 0 || n > sim_app_max_motes()) {
+    sim_set_error("mote count %d outside 1..%d (the program was compiled for %d motes)",
+                  n, sim_app_max_motes(), sim_app_max_motes());
+    return -1;
+  }
+  free(motes);
+  motes = calloc((size_t)n, sizeof *motes);
+  if (!motes) {
+    sim_set_error("out of memory for %d motes", n);
+    return -1;
+  }
+  max_motes = n;
+  sim_reset();
+  if (sim_radio_init(n) || sim_energy_init(n) || sim_serial_init(n))
+    return -1;
+  return 0;
+}
+
+void sim_reset(void)
+{
+  heap_len = 0;
+  next_seq = 0;
+  now = 0;
+  events_run = 0;
+  trace_hash = FNV_OFFSET;
+  for (int i = 0; i < max_motes; i++) {
+    memset(&motes[i], 0, sizeof motes[i]);
+  }
+}
+
+int sim_max_motes(void) { return max_motes; }
+int sim_mote_valid(int mote) { return mote >= 0 && mote < max_motes; }
+sim_time_t sim_time(void) { return now; }
+double sim_time_seconds(void) { return (double)now / (double)SIM_TICKS_PER_SEC; }
+
+/* ---- the event queue: a binary heap on (time, seq) --------------------- */
+
+static int earlier(const sim_event_t *a, const sim_event_t *b)
+{
+  return a->time < b->time || (a->time == b->time && a->seq < b->seq);
+}
+
+/* heap_pos is the index plus one, so that a zeroed event is not queued. */
+static void heap_place(size_t i, sim_event_t *e)
+{
+  heap[i] = e;
+  e->heap_pos = (int32_t)i + 1;
+}
+
+static void sift_up(size_t i)
+{
+  sim_event_t *e = heap[i];
+  while (i > 0) {
+    size_t parent = (i - 1) / 2;
+    if (!earlier(e, heap[parent]))
+      break;
+    heap_place(i, heap[parent]);
+    i = parent;
+  }
+  heap_place(i, e);
+}
+
+static void sift_down(size_t i)
+{
+  sim_event_t *e = heap[i];
+  for (;;) {
+    size_t child = 2 * i + 1;
+    if (child >= heap_len)
+      break;
+    if (child + 1 < heap_len && earlier(heap[child + 1], heap[child]))
+      child++;
+    if (!earlier(heap[child], e))
+      break;
+    heap_place(i, heap[child]);
+    i = child;
+  }
+  heap_place(i, e);
+}
+
+static void heap_remove(size_t i)
+{
+  sim_event_t *gone = heap[i];
+  heap_len--;
+  if (i < heap_len) {
+    sim_event_t *last = heap[heap_len];
+    heap_place(i, last);
+    if (i > 0 && earlier(last, heap[(i - 1) / 2]))
+      sift_up(i);
+    else
+      sift_down(i);
+  }
+  gone->heap_pos = 0;
+}
+
+void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
+{
+  sim_queue_cancel(e);
+  memset(e, 0, sizeof *e);
+  e->kind = kind;
+  e->handle = handle;
+}
+
+void sim_queue_cancel(sim_event_t *e)
+{
+  if (e->heap_pos > 0)
+    heap_remove((size_t)e->heap_pos - 1);
+}
+
+void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
+{
+  sim_queue_cancel(e);
+  if (heap_len == heap_cap) {
+    size_t cap = heap_cap ? heap_cap * 2 : 1024;
+    sim_event_t **grown = realloc(heap, cap * sizeof *grown);
+    if (!grown) {
+      fprintf(stderr, "tossim: out of memory growing the event queue\n");
+      abort();
+    }
+    heap = grown;
+    heap_cap = cap;
+  }
+  e->time = when < now ? now : when;
+  e->seq = next_seq++;
+  e->mote = mote;
+  heap_place(heap_len, e);
+  heap_len++;
+  sift_up(heap_len - 1);
+}
+
+void sim_queue_insert(sim_event_t *e, sim_time_t when)
+{
+  sim_queue_insert_for(e, sim_current_node, when);
+}
+
+size_t sim_queue_size(void) { return heap_len; }
+
+int sim_run_next_event(void)
+{
+  if (heap_len == 0)
+    return 0;
+  sim_event_t *e = heap[0];
+  heap_remove(0);
+  now = e->time;
+  if (e->force || motes[e->mote].on) {
+    uint64_t h = trace_hash;
+    h = (h ^ (uint64_t)e->time) * FNV_PRIME;
+    h = (h ^ e->mote) * FNV_PRIME;
+    h = (h ^ e->kind) * FNV_PRIME;
+    trace_hash = h;
+    events_run++;
+    if (trace_file)
+      fprintf(trace_file, "%lld %u %u\n", (long long)e->time, e->mote, e->kind);
+    sim_current_node = e->mote;
+    sim_energy_cpu_event(e->mote);
+    e->handle(e);
+  }
+  return 1;
+}
+
+uint64_t sim_run_until(sim_time_t until)
+{
+  uint64_t before = events_run;
+  while (heap_len > 0 && heap[0]->time <= until)
+    sim_run_next_event();
+  if (now < until)
+    now = until;
+  return events_run - before;
+}
+
+uint64_t sim_events_run(void) { return events_run; }
+uint64_t sim_trace_hash(void) { return trace_hash; }
+void sim_trace_to(FILE *f) { trace_file = f; }
+
+/* ---- motes ------------------------------------------------------------- */
+
+static void boot_handle(sim_event_t *e)
+{
+  mote_t *m = &motes[e->mote];
+  m->on = 1;
+  m->booted = 1;
+  sim_energy_power(e->mote, 1);
+  sim_main_start_mote();
+}
+
+void sim_mote_boot_at(int mote, sim_time_t when)
+{
+  mote_t *m = &motes[mote];
+  sim_event_init(&m->boot_event, SIM_EV_BOOT, boot_handle);
+  m->boot_event.force = 1;
+  m->boot_time = when;
+  sim_queue_insert_for(&m->boot_event, (uint16_t)mote, when);
+}
+
+sim_time_t sim_mote_boot_time(int mote) { return motes[mote].boot_time; }
+int sim_mote_is_on(int mote) { return motes[mote].on; }
+
+void sim_mote_turn_off(int mote)
+{
+  if (!motes[mote].on)
+    return;
+  motes[mote].on = 0;
+  sim_radio_mote_off(mote);
+  sim_energy_power(mote, 0);
+}
+
+void sim_mote_turn_on(int mote)
+{
+  if (motes[mote].on || !motes[mote].booted)
+    return;
+  motes[mote].on = 1;
+  sim_energy_power(mote, 1);
+}
+
+void sim_mote_set_clock_offset(int mote, uint32_t ticks) { motes[mote].clock_offset = ticks; }
+uint32_t sim_mote_clock_offset(int mote) { return motes[mote].clock_offset; }
+
+#define TICKS_PER_MILLI (SIM_TICKS_PER_SEC / 1024)
+
+uint32_t sim_mote_millis(int mote)
+{
+  return (uint32_t)(now / TICKS_PER_MILLI) + motes[mote].clock_offset;
+}
+
+sim_time_t sim_millis_to_time(uint64_t ticks_from_now)
+{
+  /* The counter increments at multiples of TICKS_PER_MILLI of simulated time. */
+  sim_time_t boundary = (now / TICKS_PER_MILLI) * TICKS_PER_MILLI;
+  return boundary + (sim_time_t)ticks_from_now * TICKS_PER_MILLI;
+}
+
+/* ---- dbg channels ------------------------------------------------------ */
+
+#define MAX_CHANNELS 32
+
+static struct { char name[32]; FILE *f; } channels[MAX_CHANNELS];
+static int n_channels;
+
+int sim_add_channel(const char *name, FILE *f)
+{
+  if (n_channels == MAX_CHANNELS || strlen(name) >= sizeof channels[0].name)
+    return -1;
+  strcpy(channels[n_channels].name, name);
+  channels[n_channels].f = f;
+  n_channels++;
+  return 0;
+}
+
+int sim_remove_channel(const char *name, FILE *f)
+{
+  for (int i = 0; i < n_channels; i++) {
+    if (strcmp(channels[i].name, name) == 0 && channels[i].f == f) {
+      channels[i] = channels[--n_channels];
+      return 0;
+    }
+  }
+  return -1;
+}
+
+static int channel_listed(const char *list, const char *name)
+{
+  size_t n = strlen(name);
+  for (const char *p = list; *p;) {
+    const char *end = strchr(p, ',');
+    size_t len = end ? (size_t)(end - p) : strlen(p);
+    if (len == n && strncmp(p, name, n) == 0)
+      return 1;
+    if (!end)
+      break;
+    p = end + 1;
+  }
+  return 0;
+}
+
+void sim_dbg(const char *list, const char *fmt, ...)
+{
+  for (int i = 0; i < n_channels; i++) {
+    if (!channel_listed(list, channels[i].name))
+      continue;
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(channels[i].f, "DEBUG (%u): ", sim_current_node);
+    vfprintf(channels[i].f, fmt, ap);
+    va_end(ap);
+    fflush(channels[i].f);
+  }
+}

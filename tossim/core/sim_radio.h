@@ -1,0 +1,71 @@
+#ifndef SIM_RADIO_H
+#define SIM_RADIO_H
+
+/* A packet-level model of the Mica2's CC1000 channel.
+ *
+ * A transmission occupies the air for its whole frame at 19.2 kbit/s
+ * (preamble 6, sync 2, header, payload, CRC 2 bytes; unicast adds the CC1000
+ * link-layer ack of 16 bytes). Before sending, a mote backs off 1-32 byte
+ * times and then, while it hears the channel busy, 1-16 more (CC1000 CSMA).
+ * A receiver locks onto the first transmission it hears while listening; any
+ * other transmission it hears before that one ends corrupts it (a collision)
+ * and is itself lost. A frame that survives is still dropped with its link's
+ * loss probability. Links are directed and exist only once added.
+ *
+ * The ideal channel, chosen explicitly, keeps airtime but has no backoff, no
+ * collisions, no half-duplex blindness and no loss. */
+
+#include "sim_core.h"
+
+#define SIM_RADIO_BITRATE 19200
+#define SIM_RADIO_PREAMBLE_BYTES 6
+#define SIM_RADIO_SYNC_BYTES 2
+#define SIM_RADIO_CRC_BYTES 2
+#define SIM_RADIO_ACK_BYTES 16
+#define SIM_RADIO_MAX_FRAME 262            /* 7-byte header + 255 payload */
+#define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
+
+typedef struct {
+  uint64_t tx_packets, tx_bytes;
+  uint64_t rx_packets, rx_bytes;
+  uint64_t rx_collided;   /* lost at this receiver to an overlapping frame */
+  uint64_t rx_lost;       /* dropped by the link's loss probability */
+  uint64_t rx_missed;     /* arrived while transmitting or already receiving */
+  uint64_t congestion_backoffs;
+  uint64_t acked;
+} sim_radio_stats_t;
+
+/* The nesC radio driver registers these; they run in the mote's context. */
+typedef void (*sim_radio_receive_fn)(const uint8_t *frame, uint8_t len, int8_t strength);
+/* error is 0 when the frame went on the air, -1 when it was cancelled. */
+typedef void (*sim_radio_send_done_fn)(int error, int acked);
+
+int sim_radio_init(int motes);
+void sim_radio_register(sim_radio_receive_fn rx, sim_radio_send_done_fn done);
+
+/* Channel set-up. */
+int sim_radio_add(int src, int dst, double gain_dbm);
+int sim_radio_remove(int src, int dst);
+int sim_radio_connected(int src, int dst);
+double sim_radio_gain(int src, int dst);
+int sim_radio_set_loss(int src, int dst, double p);
+double sim_radio_loss(int src, int dst);
+void sim_radio_set_ideal(int ideal);
+int sim_radio_ideal(void);
+/* Reads a topology file: `gain SRC DST DBM`, `loss SRC DST P`, `noise ...`
+ * (accepted and ignored), `#` comments. Returns -1 with the error set. */
+int sim_radio_load_topology(const char *path);
+
+/* The current mote's radio. */
+void sim_radio_listen(int on);
+/* Queues one frame (header + payload) for the current mote; dest decides
+ * whether the frame carries a link-layer ack. */
+int sim_radio_send(const uint8_t *frame, uint8_t len, uint16_t dest);
+int sim_radio_cancel(void);
+int sim_radio_busy(void);
+void sim_radio_mote_off(int mote);
+
+sim_time_t sim_radio_airtime(uint8_t frame_len, int unicast);
+void sim_radio_stats(int mote, sim_radio_stats_t *out);
+
+#endif

@@ -1,0 +1,171 @@
+#include "sim_radio.h"
+
+/* The AM layer over the simulator's packet radio. Receive gets frames for
+ * this mote or for broadcast, Snoop the rest; like the CC1000 stack, the group
+ * is stamped on send and not filtered on receive. */
+module SimActiveMessageP @safe() {
+  provides {
+    interface Init;
+    interface SplitControl;
+    interface AMSend[am_id_t id];
+    interface Receive[am_id_t id];
+    interface Receive as Snoop[am_id_t id];
+    interface Packet;
+    interface AMPacket;
+    interface PacketAcknowledgements;
+  }
+  uses interface ActiveMessageAddress;
+}
+implementation {
+  enum { S_OFF, S_STARTING, S_ON, S_STOPPING };
+
+  uint8_t state;
+  message_t rxBuffer;
+  message_t* rxMsg;
+  message_t* txMsg;
+  sim_event_t controlEvent;
+
+  tossim_header_t* getHeader(message_t* msg) {
+    return (tossim_header_t*)((uint8_t*)msg->data - sizeof(tossim_header_t));
+  }
+
+  tossim_metadata_t* getMetadata(message_t* msg) {
+    return (tossim_metadata_t*)msg->metadata;
+  }
+
+  void radioReceived(const uint8_t* frame, uint8_t len, int8_t strength) {
+    message_t* msg = rxMsg;
+    tossim_header_t* hdr = getHeader(msg);
+    uint8_t payloadLen;
+
+    if (len < sizeof(tossim_header_t) || state != S_ON)
+      return;
+    payloadLen = len - sizeof(tossim_header_t);
+    if (payloadLen > TOSH_DATA_LENGTH || ((const tossim_header_t*)frame)->length != payloadLen)
+      return;   /* a CC1000 receiver drops a length above the MTU */
+    memcpy(hdr, frame, len);
+    getMetadata(msg)->strength = strength;
+    getMetadata(msg)->ack = 0;
+    if (call AMPacket.isForMe(msg))
+      rxMsg = signal Receive.receive[hdr->type](msg, msg->data, payloadLen);
+    else
+      rxMsg = signal Snoop.receive[hdr->type](msg, msg->data, payloadLen);
+  }
+
+  void radioSendDone(int error, int acked) {
+    message_t* msg = txMsg;
+    if (msg == NULL)
+      return;
+    txMsg = NULL;
+    getMetadata(msg)->ack = acked ? 1 : 0;
+    signal AMSend.sendDone[getHeader(msg)->type](msg, error ? ECANCEL : SUCCESS);
+  }
+
+  void controlDone(sim_event_t* e) {
+    if (state == S_STARTING) {
+      state = S_ON;
+      sim_radio_listen(1);
+      signal SplitControl.startDone(SUCCESS);
+    } else if (state == S_STOPPING) {
+      state = S_OFF;
+      sim_radio_listen(0);
+      signal SplitControl.stopDone(SUCCESS);
+    }
+  }
+
+  command error_t Init.init() {
+    rxMsg = &rxBuffer;
+    txMsg = NULL;
+    state = S_OFF;
+    sim_event_init(&controlEvent, SIM_EV_RADIO_CONTROL, controlDone);
+    sim_radio_register(radioReceived, radioSendDone);
+    return SUCCESS;
+  }
+
+  command error_t SplitControl.start() {
+    if (state == S_ON)
+      return EALREADY;
+    if (state != S_OFF)
+      return EBUSY;
+    state = S_STARTING;
+    sim_queue_insert(&controlEvent, sim_time() + SIM_RADIO_STARTUP_TICKS);
+    return SUCCESS;
+  }
+
+  command error_t SplitControl.stop() {
+    if (state == S_OFF)
+      return EALREADY;
+    if (state != S_ON || txMsg != NULL)
+      return EBUSY;
+    state = S_STOPPING;
+    sim_queue_insert(&controlEvent, sim_time());
+    return SUCCESS;
+  }
+
+  command error_t AMSend.send[am_id_t id](am_addr_t addr, message_t* msg, uint8_t len) {
+    tossim_header_t* hdr = getHeader(msg);
+    if (state != S_ON)
+      return EOFF;
+    if (txMsg != NULL)
+      return EBUSY;
+    if (len > call Packet.maxPayloadLength())
+      return ESIZE;
+    hdr->dest = addr;
+    hdr->src = call AMPacket.address();
+    hdr->length = len;
+    hdr->group = call AMPacket.localGroup();
+    hdr->type = id;
+    getMetadata(msg)->ack = 0;
+    if (sim_radio_send((const uint8_t*)hdr, sizeof(tossim_header_t) + len, addr) != 0)
+      return FAIL;
+    txMsg = msg;
+    return SUCCESS;
+  }
+
+  command error_t AMSend.cancel[am_id_t id](message_t* msg) {
+    if (msg != txMsg)
+      return FAIL;
+    return sim_radio_cancel() == 0 ? SUCCESS : FAIL;
+  }
+
+  command uint8_t AMSend.maxPayloadLength[am_id_t id]() { return call Packet.maxPayloadLength(); }
+  command void* AMSend.getPayload[am_id_t id](message_t* m, uint8_t len) {
+    return call Packet.getPayload(m, len);
+  }
+
+  command void Packet.clear(message_t* msg) { memset(msg, 0, sizeof(message_t)); }
+  command uint8_t Packet.payloadLength(message_t* msg) { return getHeader(msg)->length; }
+  command void Packet.setPayloadLength(message_t* msg, uint8_t len) { getHeader(msg)->length = len; }
+  command uint8_t Packet.maxPayloadLength() { return TOSH_DATA_LENGTH; }
+  command void* Packet.getPayload(message_t* msg, uint8_t len) {
+    return len <= TOSH_DATA_LENGTH ? (void*)msg->data : NULL;
+  }
+
+  command am_addr_t AMPacket.address() { return call ActiveMessageAddress.amAddress(); }
+  command am_addr_t AMPacket.destination(message_t* m) { return getHeader(m)->dest; }
+  command am_addr_t AMPacket.source(message_t* m) { return getHeader(m)->src; }
+  command void AMPacket.setDestination(message_t* m, am_addr_t a) { getHeader(m)->dest = a; }
+  command void AMPacket.setSource(message_t* m, am_addr_t a) { getHeader(m)->src = a; }
+  command bool AMPacket.isForMe(message_t* m) {
+    am_addr_t dest = getHeader(m)->dest;
+    return dest == call AMPacket.address() || dest == AM_BROADCAST_ADDR;
+  }
+  command am_id_t AMPacket.type(message_t* m) { return getHeader(m)->type; }
+  command void AMPacket.setType(message_t* m, am_id_t t) { getHeader(m)->type = t; }
+  command am_group_t AMPacket.group(message_t* m) { return getHeader(m)->group; }
+  command void AMPacket.setGroup(message_t* m, am_group_t g) { getHeader(m)->group = g; }
+  command am_group_t AMPacket.localGroup() { return call ActiveMessageAddress.amGroup(); }
+
+  /* The CC1000 link layer acknowledges every unicast frame. */
+  async command error_t PacketAcknowledgements.requestAck(message_t* m) { return SUCCESS; }
+  async command error_t PacketAcknowledgements.noAck(message_t* m) { return FAIL; }
+  async command bool PacketAcknowledgements.wasAcked(message_t* m) { return getMetadata(m)->ack; }
+
+  async event void ActiveMessageAddress.changed() { }
+
+  default event message_t* Receive.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
+  default event message_t* Snoop.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
+  default event void AMSend.sendDone[am_id_t id](message_t* m, error_t e) { }
+  default event void SplitControl.startDone(error_t e) { }
+  default event void SplitControl.stopDone(error_t e) { }
+}

@@ -1,0 +1,24 @@
+#include "sim_energy.h"
+
+/* Three active-low output pins, as on a Mica2 (PA2, PA1, PA0). A LED is lit
+ * while its pin is an output driven low; the energy ledger is told at once. */
+module SimLedPinsP @safe() {
+  provides interface GeneralIO as Pin[uint8_t pin];
+}
+implementation {
+  uint8_t level;    /* bit set: pin high */
+  uint8_t output;   /* bit set: pin is an output */
+
+  void changed() {
+    sim_energy_leds(TOS_NODE_ID, output & ~level & 7);
+  }
+
+  async command void Pin.set[uint8_t pin]() { level |= 1 << pin; changed(); }
+  async command void Pin.clr[uint8_t pin]() { level &= ~(1 << pin); changed(); }
+  async command void Pin.toggle[uint8_t pin]() { level ^= 1 << pin; changed(); }
+  async command bool Pin.get[uint8_t pin]() { return (level >> pin) & 1; }
+  async command void Pin.makeInput[uint8_t pin]() { output &= ~(1 << pin); changed(); }
+  async command bool Pin.isInput[uint8_t pin]() { return !((output >> pin) & 1); }
+  async command void Pin.makeOutput[uint8_t pin]() { output |= 1 << pin; changed(); }
+  async command bool Pin.isOutput[uint8_t pin]() { return (output >> pin) & 1; }
+}
