@@ -446,7 +446,7 @@ static void mac_handle(sim_event_t *e)
   radio_t *s = &radios[e->mote];
   if (s->mac != MAC_BACKOFF || !s->pending)
     return;
-  if (s->audible > 0) {
+  if (s->audible > 0 && !ideal) {
     s->stats.congestion_backoffs++;
     sim_queue_insert(&s->mac_event, sim_time() + byte_ticks((sim_random32() & 0xf) + 1));
     return;

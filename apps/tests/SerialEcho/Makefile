@@ -1,0 +1,2 @@
+COMPONENT=SerialEchoAppC
+include ../../../support/make/Makerules

@@ -1,0 +1,2 @@
+COMPONENT=TestAMAppC
+include ../../../support/make/Makerules

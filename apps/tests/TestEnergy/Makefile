@@ -1,0 +1,2 @@
+COMPONENT=TestEnergyAppC
+include ../../../support/make/Makerules

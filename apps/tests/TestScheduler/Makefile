@@ -1,0 +1,2 @@
+COMPONENT=TestSchedulerAppC
+include ../../../support/make/Makerules

@@ -1,0 +1,2 @@
+COMPONENT=TestTimersAppC
+include ../../../support/make/Makerules

@@ -1,0 +1,33 @@
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+for sub in ("tools", os.path.join("tossim", "python")):
+    path = os.path.join(ROOT, sub)
+    if path not in sys.path:
+        sys.path.insert(0, path)
+
+_built = {}
+
+
+def build_sim(app):
+    """Builds apps/<app> for the simulator once per test session; returns its build/sim."""
+    if app not in _built:
+        app_dir = os.path.join(ROOT, "apps", app)
+        done = subprocess.run(["make", "-s", "sim"], cwd=app_dir, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise RuntimeError("make sim in %s failed:\n%s" % (app_dir, done.stderr))
+        _built[app] = os.path.join(app_dir, "build", "sim")
+    return _built[app]
+
+
+@pytest.fixture(scope="session")
+def sim_app():
+    return build_sim
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, text=True, **kw)

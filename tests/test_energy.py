@@ -1,0 +1,56 @@
+"""The per-mote energy ledger against the Mica2 currents of platform.md 2.1."""
+
+import pytest
+from TOSSIM import Tossim
+
+V = 3.0
+MA_RX, MA_TX, MA_LED, MA_CPU, MA_SLEEP = 7.03, 8.47, 2.2, 8.0, 0.110
+
+
+def test_radio_on_for_t_seconds_costs_current_times_3v_times_t(sim_app):
+    t = Tossim([], app=sim_app("tests/TestEnergy"), motes=1)
+    t.getNode(0).bootAtTime(123_456_789)
+    t.runFor(30)
+    e = t.getNode(0).energy()
+    # TestEnergy keeps the radio listening for 10240 binary ms after start-up.
+    assert e["radio_rx_s"] == pytest.approx(10.0, abs=2e-3)
+    assert e["radio_tx_s"] == 0
+    assert e["radio_j"] == pytest.approx(MA_RX / 1000 * V * e["radio_rx_s"], rel=1e-12)
+
+
+def test_leds_and_cpu_are_charged(sim_app):
+    t = Tossim([], app=sim_app("tests/TestEnergy"), motes=1)
+    t.getNode(0).bootAtTime(0)
+    t.runFor(30)
+    e = t.getNode(0).energy()
+    assert e["led0_s"] == pytest.approx(2.0, abs=2e-3)     # Led0 lit for 2048 binary ms
+    assert e["led1_s"] == e["led2_s"] == 0
+    assert e["led_j"] == pytest.approx(MA_LED / 1000 * V * e["led0_s"], rel=1e-12)
+    assert e["cpu_active_s"] + e["cpu_sleep_s"] == pytest.approx(30.0, rel=1e-12)
+    assert e["cpu_j"] == pytest.approx(
+        (MA_CPU * e["cpu_active_s"] + MA_SLEEP * e["cpu_sleep_s"]) / 1000 * V, rel=1e-12)
+    assert e["total_j"] == pytest.approx(e["cpu_j"] + e["radio_j"] + e["led_j"], rel=1e-12)
+
+
+def test_transmitting_is_charged_at_the_tx_current(sim_app):
+    t = Tossim([], app=sim_app("tests/RadioCounter"), motes=2)
+    t.radio().add(0, 1, -50)
+    t.radio().setIdeal(True)
+    for m in range(2):
+        t.getNode(m).bootAtTime(1000 * (m + 1))
+    t.runFor(20)
+    e = t.getNode(0).energy()
+    sent = t.getNode(0).radioStats()["tx_packets"]
+    airtime = t.radio().airtime(7 + 2) / t.ticksPerSecond()
+    assert e["radio_tx_s"] == pytest.approx(sent * airtime, rel=1e-9)
+    assert e["radio_j"] == pytest.approx((MA_RX * e["radio_rx_s"] + MA_TX * e["radio_tx_s"]) / 1000 * V,
+                                         rel=1e-12)
+    # the radio is on from start-up (2.2 ms after boot) to the end
+    assert e["radio_rx_s"] + e["radio_tx_s"] == pytest.approx(20 - 2.2e-3 - 1e-7, abs=1e-6)
+
+
+def test_an_unbooted_mote_uses_nothing(sim_app):
+    t = Tossim([], app=sim_app("tests/TestEnergy"), motes=2)
+    t.getNode(0).bootAtTime(0)
+    t.runFor(5)
+    assert t.getNode(1).energy()["total_j"] == 0

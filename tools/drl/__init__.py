@@ -1,0 +1,1 @@
+"""The project's host tools: simulator runs, benchmarks, serial dumps."""

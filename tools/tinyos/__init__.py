@@ -1,0 +1,1 @@
+"""Host-side pieces of the TinyOS 2 serial protocol and mig message classes."""
