@@ -20,8 +20,18 @@ typedef struct {
 static mote_t *motes;
 static int max_motes;
 
-static sim_event_t **heap;
+/* The event queue (see below): a heap of keyed slots, and a FIFO of the
+ * events due at the current instant. */
+typedef struct {
+  sim_time_t time;
+  uint64_t seq;
+  sim_event_t *e;
+} slot_t;
+
+static slot_t *heap;
 static size_t heap_len, heap_cap;
+static sim_event_t *now_head, *now_tail;
+
 static uint64_t next_seq;
 static sim_time_t now;
 static uint64_t events_run;
@@ -98,6 +108,7 @@ int sim_init(int n)
 void sim_reset(void)
 {
   heap_len = 0;
+  now_head = now_tail = NULL;
   next_seq = 0;
   now = 0;
   events_run = 0;
@@ -112,63 +123,86 @@ int sim_mote_valid(int mote) { return mote >= 0 && mote < max_motes; }
 sim_time_t sim_time(void) { return now; }
 double sim_time_seconds(void) { return (double)now / (double)SIM_TICKS_PER_SEC; }
 
-/* ---- the event queue: a binary heap on (time, seq) --------------------- */
+/* ---- the event queue ---------------------------------------------------
+ * Events run in (time, seq) order. Most events are due at once (deliveries,
+ * sendDone, zero-delay work): those go on a FIFO list for the current instant
+ * instead of through the heap. Everything in the heap that is due now was
+ * inserted earlier, so it runs before the list.
+ *
+ * The heap holds keyed slots and never writes to the events themselves:
+ * cancelling (or re-inserting) an event only marks it, and a slot whose seq
+ * no longer matches its event's is dropped when it reaches the top. Sifting
+ * therefore touches one contiguous array, whatever the number of motes. */
 
-static int earlier(const sim_event_t *a, const sim_event_t *b)
+enum { NOT_QUEUED = 0, IN_HEAP = 1, IN_NOW_LIST = 2 };
+
+static int earlier(const slot_t *a, const slot_t *b)
 {
   return a->time < b->time || (a->time == b->time && a->seq < b->seq);
 }
 
-/* heap_pos is the index plus one, so that a zeroed event is not queued. */
-static void heap_place(size_t i, sim_event_t *e)
-{
-  heap[i] = e;
-  e->heap_pos = (int32_t)i + 1;
-}
-
 static void sift_up(size_t i)
 {
-  sim_event_t *e = heap[i];
+  slot_t s = heap[i];
   while (i > 0) {
     size_t parent = (i - 1) / 2;
-    if (!earlier(e, heap[parent]))
+    if (!earlier(&s, &heap[parent]))
       break;
-    heap_place(i, heap[parent]);
+    heap[i] = heap[parent];
     i = parent;
   }
-  heap_place(i, e);
+  heap[i] = s;
 }
 
 static void sift_down(size_t i)
 {
-  sim_event_t *e = heap[i];
+  slot_t s = heap[i];
   for (;;) {
     size_t child = 2 * i + 1;
     if (child >= heap_len)
       break;
-    if (child + 1 < heap_len && earlier(heap[child + 1], heap[child]))
+    if (child + 1 < heap_len && earlier(&heap[child + 1], &heap[child]))
       child++;
-    if (!earlier(heap[child], e))
+    if (!earlier(&heap[child], &s))
       break;
-    heap_place(i, heap[child]);
+    heap[i] = heap[child];
     i = child;
   }
-  heap_place(i, e);
+  heap[i] = s;
 }
 
-static void heap_remove(size_t i)
+static void heap_pop(void)
 {
-  sim_event_t *gone = heap[i];
   heap_len--;
-  if (i < heap_len) {
-    sim_event_t *last = heap[heap_len];
-    heap_place(i, last);
-    if (i > 0 && earlier(last, heap[(i - 1) / 2]))
-      sift_up(i);
-    else
-      sift_down(i);
+  if (heap_len > 0) {
+    heap[0] = heap[heap_len];
+    sift_down(0);
   }
-  gone->heap_pos = 0;
+}
+
+static int slot_live(const slot_t *s)
+{
+  return s->e->heap_pos == IN_HEAP && s->e->seq == s->seq;
+}
+
+/* Drops cancelled slots from the top, so heap[0] (if any) is a live event. */
+static void heap_clean_top(void)
+{
+  while (heap_len > 0 && !slot_live(&heap[0]))
+    heap_pop();
+}
+
+static void now_remove(sim_event_t *e)
+{
+  if (e->prev)
+    e->prev->next = e->next;
+  else
+    now_head = e->next;
+  if (e->next)
+    e->next->prev = e->prev;
+  else
+    now_tail = e->prev;
+  e->prev = e->next = NULL;
 }
 
 void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
@@ -181,16 +215,31 @@ void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
 
 void sim_queue_cancel(sim_event_t *e)
 {
-  if (e->heap_pos > 0)
-    heap_remove((size_t)e->heap_pos - 1);
+  if (e->heap_pos == IN_NOW_LIST)
+    now_remove(e);
+  e->heap_pos = NOT_QUEUED;   /* a heap slot, if any, is now stale */
 }
 
 void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
 {
   sim_queue_cancel(e);
+  e->time = when < now ? now : when;
+  e->seq = next_seq++;
+  e->mote = mote;
+  if (e->time == now) {
+    e->heap_pos = IN_NOW_LIST;
+    e->next = NULL;
+    e->prev = now_tail;
+    if (now_tail)
+      now_tail->next = e;
+    else
+      now_head = e;
+    now_tail = e;
+    return;
+  }
   if (heap_len == heap_cap) {
     size_t cap = heap_cap ? heap_cap * 2 : 1024;
-    sim_event_t **grown = realloc(heap, cap * sizeof *grown);
+    slot_t *grown = realloc(heap, cap * sizeof *grown);
     if (!grown) {
       fprintf(stderr, "tossim: out of memory growing the event queue\n");
       abort();
@@ -198,10 +247,10 @@ void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
     heap = grown;
     heap_cap = cap;
   }
-  e->time = when < now ? now : when;
-  e->seq = next_seq++;
-  e->mote = mote;
-  heap_place(heap_len, e);
+  e->heap_pos = IN_HEAP;
+  heap[heap_len].time = e->time;
+  heap[heap_len].seq = e->seq;
+  heap[heap_len].e = e;
   heap_len++;
   sift_up(heap_len - 1);
 }
@@ -211,14 +260,36 @@ void sim_queue_insert(sim_event_t *e, sim_time_t when)
   sim_queue_insert_for(e, sim_current_node, when);
 }
 
-size_t sim_queue_size(void) { return heap_len; }
-
-int sim_run_next_event(void)
+size_t sim_queue_size(void)
 {
-  if (heap_len == 0)
-    return 0;
-  sim_event_t *e = heap[0];
-  heap_remove(0);
+  size_t n = 0;
+  for (size_t i = 0; i < heap_len; i++)
+    n += slot_live(&heap[i]);
+  for (sim_event_t *e = now_head; e; e = e->next)
+    n++;
+  return n;
+}
+
+/* The next event to run, taken off the queue; NULL if none is due by `until`. */
+static sim_event_t *take_next(sim_time_t until)
+{
+  sim_event_t *e;
+  heap_clean_top();
+  if (heap_len > 0 && (heap[0].time <= now || (!now_head && heap[0].time <= until))) {
+    e = heap[0].e;
+    heap_pop();
+  } else if (now_head) {
+    e = now_head;
+    now_remove(e);
+  } else {
+    return NULL;
+  }
+  e->heap_pos = NOT_QUEUED;
+  return e;
+}
+
+static void run_event(sim_event_t *e)
+{
   now = e->time;
   if (e->force || motes[e->mote].on) {
     uint64_t h = trace_hash;
@@ -233,14 +304,23 @@ int sim_run_next_event(void)
     sim_energy_cpu_event(e->mote);
     e->handle(e);
   }
+}
+
+int sim_run_next_event(void)
+{
+  sim_event_t *e = take_next(INT64_MAX);
+  if (!e)
+    return 0;
+  run_event(e);
   return 1;
 }
 
 uint64_t sim_run_until(sim_time_t until)
 {
   uint64_t before = events_run;
-  while (heap_len > 0 && heap[0]->time <= until)
-    sim_run_next_event();
+  sim_event_t *e;
+  while ((e = take_next(until)) != NULL)
+    run_event(e);
   if (now < until)
     now = until;
   return events_run - before;

@@ -8,9 +8,14 @@ module SimLedPinsP @safe() {
 implementation {
   uint8_t level;    /* bit set: pin high */
   uint8_t output;   /* bit set: pin is an output */
+  uint8_t lit;      /* the LEDs the ledger was last told were on */
 
   void changed() {
-    sim_energy_leds(TOS_NODE_ID, output & ~level & 7);
+    uint8_t now = output & ~level & 7;
+    if (now != lit) {
+      lit = now;
+      sim_energy_leds(TOS_NODE_ID, now);
+    }
   }
 
   async command void Pin.set[uint8_t pin]() { level |= 1 << pin; changed(); }

@@ -15,7 +15,7 @@ implementation {
   App.RadioControl -> ActiveMessageC;
   App.RadioSend -> AMSenderC;
   App.RadioReceive -> AMReceiverC;
-  App.RadioPacket -> AMSenderC;
+  App.RadioAMPacket -> AMReceiverC;
 
   App.SerialControl -> SerialActiveMessageC;
   App.ReportSend -> SerialAMSenderC;

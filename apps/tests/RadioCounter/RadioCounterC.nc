@@ -9,7 +9,7 @@ module RadioCounterC @safe() {
     interface SplitControl as RadioControl;
     interface AMSend as RadioSend;
     interface Receive as RadioReceive;
-    interface Packet as RadioPacket;
+    interface AMPacket as RadioAMPacket;
     interface SplitControl as SerialControl;
     interface AMSend as ReportSend;
   }
@@ -75,6 +75,7 @@ implementation {
       radio_count_msg_t* m = payload;
       received++;
       lastCounter = m->counter;
+      lastSource = call RadioAMPacket.source(msg);
       call Leds.set(lastCounter & 7);
     }
     return msg;

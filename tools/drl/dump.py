@@ -1,0 +1,70 @@
+"""Reading serial dumps: a file captured from a mote (or written by the
+simulator), or a live port, decoded frame by frame into messages whose
+fields come from the nx_struct that declares them (through nescc-mig)."""
+
+import json
+import os
+
+from tinyos import serial
+
+from . import messages
+
+
+class DumpError(RuntimeError):
+    pass
+
+
+def message_class(spec):
+    """HEADER:STRUCT, e.g. apps/tests/RadioCounter/RadioCounter.h:radio_count_report."""
+    header, sep, struct = spec.rpartition(":")
+    if not sep or not header or not struct:
+        raise DumpError("--message needs HEADER:STRUCT, not '%s'" % spec)
+    if not os.path.isfile(header):
+        raise DumpError("--message: no header file '%s'" % header)
+    try:
+        return messages.load(header, struct, include_dirs=[os.path.dirname(os.path.abspath(header))])
+    except messages.MessageError as e:
+        raise DumpError(str(e))
+
+
+def decode_stream(data, cls=None):
+    """Records for every good AM frame, and the decoder's counts.
+    Frames of another AM type than cls's are kept with their raw payload."""
+    frames, stats = serial.decode_frames(data)
+    records = []
+    for f in frames:
+        if f.protocol == serial.PROTO_ACK:
+            continue
+        try:
+            am = serial.parse_am(f)
+        except ValueError as e:
+            stats.too_short += 1
+            continue
+        rec = {"offset": f.offset, "src": am.src, "dest": am.dest, "group": am.group,
+               "am_type": am.type}
+        if cls is not None and am.type == cls.get_amType():
+            try:
+                rec.update(messages.decode(cls, am.payload))
+            except messages.MessageError:
+                rec["payload"] = am.payload.hex()
+        else:
+            rec["payload"] = am.payload.hex()
+        records.append(rec)
+    return records, stats
+
+
+def corrupt_count(stats):
+    return stats.bad_crc + stats.bad_escape + stats.too_short + stats.unknown_protocol
+
+
+def write_records(records, fmt, out):
+    if fmt == "json":
+        json.dump(records, out, indent=1)
+        out.write("\n")
+        return
+    keys = []
+    for r in records:
+        keys += [k for k in r if k not in keys]
+    out.write(",".join(keys) + "\n")
+    for r in records:
+        out.write(",".join(str(r.get(k, "")) for k in keys) + "\n")
