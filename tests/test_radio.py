@@ -19,7 +19,7 @@ def sim(sim_app, links, motes, ideal=False, seed=1, boots=None, loss=None):
     r.setIdeal(ideal)
     t.randomSeed(seed)
     for m in range(motes):
-        t.getNode(m).bootAtTime(boots[m] if boots else 1_000_000 + 3_141_593 * m)
+        t.getNode(m).bootAtTime(boots[m] if boots else 1_000_000 + 731_234_567 * m)
     return t
 
 

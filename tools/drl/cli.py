@@ -159,9 +159,17 @@ def dump_port(args, cls):
         pass
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Usage mistakes are one line naming the problem, and exit status 2."""
+
+    def error(self, message):
+        fail("%s: %s" % (self.prog, message))
+
+
 def parser():
-    p = argparse.ArgumentParser(prog="lightgrid", description=__doc__)
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    p = OneLineParser(prog="lightgrid", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND",
+                           parser_class=OneLineParser)
 
     s = sub.add_parser("sim", help="simulate the radio-counter application and summarise it")
     s.add_argument("--motes", type=positive(int), default=10)

@@ -1,0 +1,48 @@
+# Top-level targets. Applications also build on their own, TinyOS style:
+#   cd apps/Blink && make mica2 install,1 mib510,/dev/ttyUSB0
+#
+#   make deps    install the toolchain and Python packages (as root, idempotent)
+#   make sim     build every simulator application
+#   make mica2   build every Mica2 firmware and the simavr harness
+#   make test    run the test suite
+#   make bench   simulator speed figures
+#   make clean   remove build outputs
+
+KNOWN_GOALS := all deps sim mica2 test bench clean help
+UNKNOWN_GOALS := $(filter-out $(KNOWN_GOALS),$(MAKECMDGOALS))
+ifneq ($(UNKNOWN_GOALS),)
+$(error unknown target '$(firstword $(UNKNOWN_GOALS))' (targets: $(KNOWN_GOALS)))
+endif
+
+PYTHON := .venv/bin/python
+SIM_APPS := apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
+            apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter
+MICA2_APPS := apps/Blink apps/tests/SerialCounter
+HARNESS := platforms/mica2/simavr
+
+.PHONY: all deps sim mica2 test bench clean help
+all: sim mica2
+
+help:
+	@sed -n 's/^#   \(make .*\)/\1/p' Makefile
+
+deps:
+	scripts/bootstrap
+
+sim:
+	@for app in $(SIM_APPS); do $(MAKE) -s -C $$app sim || exit 1; done
+
+mica2:
+	@for app in $(MICA2_APPS); do $(MAKE) -s -C $$app mica2 || exit 1; done
+	@$(MAKE) -s -C $(HARNESS)
+
+test:
+	$(PYTHON) -m pytest tests -q
+
+bench:
+	scripts/lightgrid bench
+
+clean:
+	@for app in $(SIM_APPS) $(MICA2_APPS); do rm -rf $$app/build; done
+	@$(MAKE) -s -C $(HARNESS) clean
+	rm -rf build

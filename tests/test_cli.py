@@ -1,0 +1,98 @@
+"""The lightgrid command line: sim, dump, and its errors."""
+
+import json
+import os
+
+import pytest
+from conftest import ROOT, run
+from tinyos import serial
+
+LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
+REPORT = os.path.join(ROOT, "apps", "tests", "RadioCounter", "RadioCounter.h") + ":radio_count_report"
+
+
+def test_sim_summary_matches_the_radio_counters(sim_app):
+    sim_app("tests/RadioCounter")
+    done = run([LIGHTGRID, "sim", "--motes", "4", "--seconds", "61", "--channel", "ideal", "--json"])
+    assert done.returncode == 0, done.stderr
+    s = json.loads(done.stdout)
+    assert s["motes"] == 4 and s["rx_collided"] == s["rx_lost"] == 0
+    reports = [m["report"] for m in s["per_mote"]]
+    assert [r["node"] for r in reports] == [0, 1, 2, 3]
+    # a report every 10240 binary ms (10 s); the last, at 60 s, has counted
+    # 60 s of broadcasts every 250 binary ms: 245 of them
+    for r in reports:
+        assert 240 <= r["sent"] <= 246
+        assert 3 * 240 <= r["received"] <= 3 * 246
+    assert sum(m["energy_joules"] for m in s["per_mote"]) == pytest.approx(s["energy_joules_total"], rel=1e-5)
+
+
+def test_sim_prints_a_readable_table(sim_app):
+    sim_app("tests/RadioCounter")
+    done = run([LIGHTGRID, "sim", "--motes", "3", "--seconds", "30"])
+    assert done.returncode == 0, done.stderr
+    assert "radio-counter simulation: 3 motes" in done.stdout
+    assert "energy of all motes" in done.stdout
+
+
+def capture(sim_app, tmp_path, motes=2):
+    sim_dir = sim_app("tests/RadioCounter")
+    out = tmp_path / "serial"
+    out.mkdir()
+    done = run([os.path.join(sim_dir, "simapp"), "--motes", str(motes), "--seconds", "45",
+                "--serial-dir", str(out)])
+    assert done.returncode == 0, done.stderr
+    return (out / "mote-1.bin").read_bytes()
+
+
+def test_dump_decodes_a_simulated_capture(sim_app, tmp_path):
+    data = capture(sim_app, tmp_path)
+    path = tmp_path / "mote-1.bin"
+    path.write_bytes(data)
+    done = run([LIGHTGRID, "dump", str(path), "--message", REPORT, "--format", "json"])
+    assert done.returncode == 0, done.stderr
+    records = json.loads(done.stdout)
+    assert len(records) == 4                       # a report every 10 s
+    assert all(r["node"] == 1 and r["src"] == 1 and r["am_type"] == 7 for r in records)
+    assert [r["sent"] for r in records] == sorted(r["sent"] for r in records)
+
+
+def test_dump_of_a_corrupt_capture_keeps_the_good_frames(sim_app, tmp_path):
+    data = bytearray(capture(sim_app, tmp_path))
+    frames, _ = serial.decode_frames(bytes(data))
+    data[frames[1].offset + 5] ^= 0x40             # damage the second report
+    path = tmp_path / "damaged.bin"
+    path.write_bytes(bytes(data))
+    out = tmp_path / "records.csv"
+    done = run([LIGHTGRID, "dump", str(path), "--message", REPORT, "-o", str(out)])
+    assert done.returncode == 1
+    assert "1 corrupt frame(s) dropped (1 bad CRC" in done.stderr and "3 good frame(s)" in done.stderr
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("offset,src,dest,group,am_type,node,sent")
+    assert len(lines) == 1 + 3
+
+
+@pytest.mark.parametrize("args, words", [
+    (["sim", "--loss", "-0.1"], "probability -0.1 outside [0, 1]"),
+    (["sim", "--motes", "0"], "--motes: 0 must be positive"),
+    (["sim", "--seed", "-3"], "--seed: -3 is negative"),
+    (["sim", "--motes", "5000"], "--motes"),
+    (["dump", "/nonexistent/capture.bin"], "/nonexistent/capture.bin"),
+    (["dump", "x.bin", "--message", "nocolon"], "HEADER:STRUCT"),
+    (["frobnicate"], "invalid choice: 'frobnicate'"),
+])
+def test_bad_input_is_one_line_and_non_zero(sim_app, args, words):
+    sim_app("tests/RadioCounter")
+    done = run([LIGHTGRID] + args)
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], done.stderr
+
+
+def test_malformed_topology_through_the_cli(sim_app, tmp_path):
+    sim_app("tests/RadioCounter")
+    topo = tmp_path / "t.txt"
+    topo.write_text("gain 0 1 -50\ngain 0 one -50\n")
+    done = run([LIGHTGRID, "sim", "--motes", "2", "--topology", str(topo)])
+    assert done.returncode == 2
+    assert "t.txt:2: mote id 'one'" in done.stderr
