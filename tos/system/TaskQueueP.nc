@@ -11,9 +11,10 @@ implementation {
     NO_TASK = 255,
   };
 
-  uint8_t head;
-  uint8_t tail;
-  uint8_t next[NUM_TASKS];
+  /* norace: every caller already holds the atomic section (see above). */
+  norace uint8_t head;
+  norace uint8_t tail;
+  norace uint8_t next[NUM_TASKS];
 
   async command void TaskQueue.init() {
     memset((void *)next, NO_TASK, sizeof(next));

@@ -8,7 +8,7 @@ module SimAlarmMilliP @safe() {
 implementation {
   sim_event_t alarmEvent;
   sim_event_t overflowEvent;
-  uint32_t alarmAt;
+  norace uint32_t alarmAt;   /* norace: the simulator runs one event at a time */
 
   void alarmFired(sim_event_t* e) { signal Alarm.fired(); }
 

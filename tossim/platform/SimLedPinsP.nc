@@ -6,9 +6,10 @@ module SimLedPinsP @safe() {
   provides interface GeneralIO as Pin[uint8_t pin];
 }
 implementation {
-  uint8_t level;    /* bit set: pin high */
-  uint8_t output;   /* bit set: pin is an output */
-  uint8_t lit;      /* the LEDs the ledger was last told were on */
+  /* norace: the simulator runs one event at a time. */
+  norace uint8_t level;    /* bit set: pin high */
+  norace uint8_t output;   /* bit set: pin is an output */
+  norace uint8_t lit;      /* the LEDs the ledger was last told were on */
 
   void changed() {
     uint8_t now = output & ~level & 7;

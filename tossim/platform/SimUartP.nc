@@ -12,10 +12,12 @@ module SimUartP @safe() {
   }
 }
 implementation {
-  bool on;
-  bool rxInterrupt;
-  uint8_t* txBuf;
-  uint16_t txLen;
+  /* norace: the simulator runs one event at a time, so "interrupts" never
+   * preempt the code that reads these. */
+  norace bool on;
+  norace bool rxInterrupt;
+  norace uint8_t* txBuf;
+  norace uint16_t txLen;
   uint8_t* rxBuf;
   uint16_t rxLen;
   uint16_t rxPos;
