@@ -136,3 +136,24 @@ def test_turned_off_mote_stops_and_turns_on_again(sim_app):
     assert not t.getNode(1).isOn()
     assert t.getNode(1).radioStats()["rx_packets"] == before
     assert t.getNode(1).radioStats()["tx_packets"] <= sent_before + 1
+
+
+def test_a_thousand_motes_in_one_process(sim_app, tmp_path):
+    from drl import topology
+    topo = tmp_path / "grid.txt"
+    topology.write(str(topo), topology.grid_links(1000))
+    t = Tossim([], app=sim_app(APP))
+    assert t.numMotes() == 1000
+    t.radio().loadTopology(str(topo))
+    for m in range(1000):
+        t.getNode(m).bootAtTime(1000 + 9_999_991 * m)
+    t.runFor(15)
+    stats = [t.getNode(m).radioStats() for m in range(1000)]
+    assert all(s["tx_packets"] > 40 for s in stats)
+    assert all(s["rx_packets"] > 0 for s in stats)
+    corner, middle = t.getNode(0), t.getNode(555)
+    assert app_received(t, 0) == corner.radioStats()["rx_packets"]
+    # a corner hears 3 neighbours, the middle of the grid 8, and hidden
+    # terminals two cells apart collide there
+    assert app_received(t, 555) > app_received(t, 0)
+    assert middle.radioStats()["rx_collided"] > corner.radioStats()["rx_collided"]
