@@ -20,17 +20,22 @@ typedef struct {
 static mote_t *motes;
 static int max_motes;
 
-/* The event queue (see below): a heap of keyed slots, and a FIFO of the
- * events due at the current instant. */
+/* The event queue (see below): a heap of keyed slots, and FIFO lanes. */
 typedef struct {
   sim_time_t time;
   uint64_t seq;
   sim_event_t *e;
 } slot_t;
 
+typedef struct {
+  sim_time_t delay;
+  sim_event_t *head, *tail;
+} lane_t;
+
 static slot_t *heap;
 static size_t heap_len, heap_cap;
-static sim_event_t *now_head, *now_tail;
+static lane_t lanes[] = { { 0, NULL, NULL }, { SIM_TASK_LATENCY, NULL, NULL } };
+#define N_LANES (sizeof lanes / sizeof lanes[0])
 
 static uint64_t next_seq;
 static sim_time_t now;
@@ -108,7 +113,8 @@ int sim_init(int n)
 void sim_reset(void)
 {
   heap_len = 0;
-  now_head = now_tail = NULL;
+  for (size_t i = 0; i < N_LANES; i++)
+    lanes[i].head = lanes[i].tail = NULL;
   next_seq = 0;
   now = 0;
   events_run = 0;
@@ -124,17 +130,18 @@ sim_time_t sim_time(void) { return now; }
 double sim_time_seconds(void) { return (double)now / (double)SIM_TICKS_PER_SEC; }
 
 /* ---- the event queue ---------------------------------------------------
- * Events run in (time, seq) order. Most events are due at once (deliveries,
- * sendDone, zero-delay work): those go on a FIFO list for the current instant
- * instead of through the heap. Everything in the heap that is due now was
- * inserted earlier, so it runs before the list.
+ * Events run in (time, seq) order. Most are inserted a fixed delay from now:
+ * at once (deliveries, sendDone) or a task latency ahead (every task). Since
+ * now never goes back, the events of one such delay arrive in time order, so
+ * each delay has a FIFO lane instead of a trip through the heap; the next
+ * event is the earliest of the heap's top and the lanes' heads.
  *
  * The heap holds keyed slots and never writes to the events themselves:
  * cancelling (or re-inserting) an event only marks it, and a slot whose seq
  * no longer matches its event's is dropped when it reaches the top. Sifting
  * therefore touches one contiguous array, whatever the number of motes. */
 
-enum { NOT_QUEUED = 0, IN_HEAP = 1, IN_NOW_LIST = 2 };
+enum { NOT_QUEUED = 0, IN_HEAP = 1, IN_LANE = 2 };   /* IN_LANE + lane index */
 
 static int earlier(const slot_t *a, const slot_t *b)
 {
@@ -192,17 +199,28 @@ static void heap_clean_top(void)
     heap_pop();
 }
 
-static void now_remove(sim_event_t *e)
+static void lane_remove(lane_t *l, sim_event_t *e)
 {
   if (e->prev)
     e->prev->next = e->next;
   else
-    now_head = e->next;
+    l->head = e->next;
   if (e->next)
     e->next->prev = e->prev;
   else
-    now_tail = e->prev;
+    l->tail = e->prev;
   e->prev = e->next = NULL;
+}
+
+static void lane_append(lane_t *l, sim_event_t *e)
+{
+  e->next = NULL;
+  e->prev = l->tail;
+  if (l->tail)
+    l->tail->next = e;
+  else
+    l->head = e;
+  l->tail = e;
 }
 
 void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
@@ -215,8 +233,8 @@ void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
 
 void sim_queue_cancel(sim_event_t *e)
 {
-  if (e->heap_pos == IN_NOW_LIST)
-    now_remove(e);
+  if (e->heap_pos >= IN_LANE)
+    lane_remove(&lanes[e->heap_pos - IN_LANE], e);
   e->heap_pos = NOT_QUEUED;   /* a heap slot, if any, is now stale */
 }
 
@@ -226,16 +244,12 @@ void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
   e->time = when < now ? now : when;
   e->seq = next_seq++;
   e->mote = mote;
-  if (e->time == now) {
-    e->heap_pos = IN_NOW_LIST;
-    e->next = NULL;
-    e->prev = now_tail;
-    if (now_tail)
-      now_tail->next = e;
-    else
-      now_head = e;
-    now_tail = e;
-    return;
+  for (size_t i = 0; i < N_LANES; i++) {
+    if (e->time == now + lanes[i].delay) {
+      e->heap_pos = IN_LANE + (int32_t)i;
+      lane_append(&lanes[i], e);
+      return;
+    }
   }
   if (heap_len == heap_cap) {
     size_t cap = heap_cap ? heap_cap * 2 : 1024;
@@ -265,27 +279,35 @@ size_t sim_queue_size(void)
   size_t n = 0;
   for (size_t i = 0; i < heap_len; i++)
     n += slot_live(&heap[i]);
-  for (sim_event_t *e = now_head; e; e = e->next)
-    n++;
+  for (size_t i = 0; i < N_LANES; i++)
+    for (sim_event_t *e = lanes[i].head; e; e = e->next)
+      n++;
   return n;
 }
 
 /* The next event to run, taken off the queue; NULL if none is due by `until`. */
 static sim_event_t *take_next(sim_time_t until)
 {
-  sim_event_t *e;
+  sim_event_t *best = NULL;
+  lane_t *from = NULL;
   heap_clean_top();
-  if (heap_len > 0 && (heap[0].time <= now || (!now_head && heap[0].time <= until))) {
-    e = heap[0].e;
-    heap_pop();
-  } else if (now_head) {
-    e = now_head;
-    now_remove(e);
-  } else {
-    return NULL;
+  if (heap_len > 0)
+    best = heap[0].e;
+  for (size_t i = 0; i < N_LANES; i++) {
+    sim_event_t *e = lanes[i].head;
+    if (e && (!best || e->time < best->time || (e->time == best->time && e->seq < best->seq))) {
+      best = e;
+      from = &lanes[i];
+    }
   }
-  e->heap_pos = NOT_QUEUED;
-  return e;
+  if (!best || best->time > until)
+    return NULL;
+  if (from)
+    lane_remove(from, best);
+  else
+    heap_pop();
+  best->heap_pos = NOT_QUEUED;
+  return best;
 }
 
 static void run_event(sim_event_t *e)

@@ -15,6 +15,9 @@ typedef int64_t sim_time_t;
  * exact 9,765,625 ticks. */
 #define SIM_TICKS_PER_SEC 10000000000LL
 
+/* A task runs this long after it is posted (10 ns, as in TOSSIM). */
+#define SIM_TASK_LATENCY 100
+
 /* What an event is, for the trace. */
 enum {
   SIM_EV_BOOT = 1,
@@ -34,7 +37,7 @@ typedef struct sim_event {
   sim_time_t time;
   uint64_t seq;        /* insertion order: equal times run first in, first out */
   int32_t heap_pos;    /* where it is queued; 0: nowhere, so a zeroed event is valid */
-  struct sim_event *prev, *next;   /* on the list of events due now */
+  struct sim_event *prev, *next;   /* in a FIFO lane of the queue */
   uint16_t mote;
   uint8_t kind;
   uint8_t force;       /* runs even while its mote is off */

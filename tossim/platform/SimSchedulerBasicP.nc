@@ -1,20 +1,18 @@
-/* TEP 106 in the simulator: each task runs as its own event, TASK_LATENCY
- * after the previous one, so tasks interleave with other motes' events as
- * they would with interrupts. */
+/* TEP 106 in the simulator: each task runs as its own event,
+ * SIM_TASK_LATENCY after the previous one, so tasks interleave with other
+ * motes' events as they would with interrupts. */
 module SimSchedulerBasicP @safe() {
   provides interface Scheduler;
   provides interface TaskBasic[uint8_t id];
   uses interface TaskQueue;
 }
 implementation {
-  enum { TASK_LATENCY = 100 };   /* ticks of 0.1 ns, as in TOSSIM */
-
   sim_event_t taskEvent;
 
   void runTaskEvent(sim_event_t* e) {
     call Scheduler.runNextTask();
     if (!call TaskQueue.isEmpty())
-      sim_queue_insert(&taskEvent, sim_time() + TASK_LATENCY);
+      sim_queue_insert(&taskEvent, sim_time() + SIM_TASK_LATENCY);
   }
 
   command void Scheduler.init() {
@@ -37,7 +35,7 @@ implementation {
     if (!call TaskQueue.push(id))
       return EBUSY;
     if (!sim_event_queued(&taskEvent))
-      sim_queue_insert(&taskEvent, sim_time() + TASK_LATENCY);
+      sim_queue_insert(&taskEvent, sim_time() + SIM_TASK_LATENCY);
     return SUCCESS;
   }
 
