@@ -96,9 +96,11 @@ class Run:
         return [(cycle, lit) for cycle, index, lit in self.leds if index == led]
 
 
-def run_firmware(elf, cycles):
-    """Runs elf for `cycles` CPU cycles with UART bytes and LED changes listed."""
-    done = run([HARNESS, "--cycles", str(cycles), "--uart", "-", "--uart-cycles", elf])
+def run_firmware(elf, cycles, uart_input=None):
+    """Runs elf for `cycles` CPU cycles with UART bytes and LED changes listed;
+    uart_input is a file of bytes for UART0's receiver."""
+    extra = ["--uart-input", uart_input] if uart_input else []
+    done = run([HARNESS, "--cycles", str(cycles), "--uart", "-", "--uart-cycles"] + extra + [elf])
     if done.returncode != 0:
         raise RuntimeError("mica2-run %s failed (%d):\n%s%s"
                            % (elf, done.returncode, done.stdout, done.stderr))
@@ -168,6 +170,19 @@ def decode_frame(frame):
     if message["length"] != len(payload):
         raise FrameError("length %d but %d payload bytes" % (message["length"], len(payload)))
     return message
+
+
+def hdlc_encode(body):
+    """A whole frame for the wire: body, its CRC (low byte first), escapes, flags."""
+    crc = crc16_xmodem(body)
+    out = bytearray([HDLC_FLAG])
+    for b in bytes(body) + bytes([crc & 0xFF, crc >> 8]):
+        if b in (HDLC_FLAG, HDLC_ESCAPE):
+            out += bytes([HDLC_ESCAPE, b ^ 0x20])
+        else:
+            out.append(b)
+    out.append(HDLC_FLAG)
+    return bytes(out)
 
 
 def decode_stream(stream):

@@ -166,6 +166,71 @@ def test_serial_counter_builds_for_the_simulator():
     assert os.path.exists(os.path.join(m2.APPS, "tests", "SerialCounter", "build", "sim", "simapp"))
 
 
+# --- serial receive ------------------------------------------------------------------
+
+ECHO_APP = {
+    "Makefile": "COMPONENT=EchoAppC\ninclude %s/support/make/Makerules\n" % m2.ROOT,
+    "EchoAppC.nc": """
+configuration EchoAppC { }
+implementation {
+  components MainC, EchoC, SerialActiveMessageC;
+  components new SerialAMSenderC(6), new SerialAMReceiverC(6);
+  EchoC.Boot -> MainC;
+  EchoC.SerialControl -> SerialActiveMessageC;
+  EchoC.AMSend -> SerialAMSenderC;
+  EchoC.Receive -> SerialAMReceiverC;
+}
+""",
+    "EchoC.nc": """
+module EchoC {
+  uses interface Boot;
+  uses interface SplitControl as SerialControl;
+  uses interface AMSend;
+  uses interface Receive;
+}
+implementation {
+  message_t echo;
+  bool busy;
+  event void Boot.booted() { call SerialControl.start(); }
+  event void SerialControl.startDone(error_t err) { }
+  event void SerialControl.stopDone(error_t err) { }
+  event message_t* Receive.receive(message_t* msg, void* payload, uint8_t len) {
+    if (!busy) {
+      memcpy(call AMSend.getPayload(&echo, len), payload, len);
+      busy = call AMSend.send(AM_BROADCAST_ADDR, &echo, len) == SUCCESS;
+    }
+    return msg;
+  }
+  event void AMSend.sendDone(message_t* msg, error_t err) { busy = FALSE; }
+}
+""",
+}
+
+
+def test_serial_receive_ack_and_echo(harness, tmp_path):
+    """Bytes into UART0 reach the serial stack: a 0x44 frame is acked, and both
+    frames, one with escaped bytes, one after line noise, are echoed."""
+    app = tmp_path / "Echo"
+    app.mkdir()
+    for name, text in ECHO_APP.items():
+        (app / name).write_text(text)
+    done = m2.run(["make", "mica2"], cwd=str(app))
+    assert done.returncode == 0, done.stderr
+    header = bytes.fromhex("ffff0001") + bytes([4, 0x22, 6])
+    first = m2.hdlc_encode(bytes([0x44, 5, 0]) + header + bytes([1, 2, 0x7E, 0x7D]))
+    second = m2.hdlc_encode(bytes([0x45, 0]) + bytes.fromhex("ffff0001") + bytes([1, 0x22, 6, 0x0B]))
+    feed = tmp_path / "in.bin"
+    feed.write_bytes(first + bytes(60) + second)
+    result = m2.run_firmware(str(app / "build" / "mica2" / "main.exe"), 3000000, str(feed))
+    assert result.report["uart_input_bytes"] == str(len(first) + 60 + len(second))
+    out = bytes(b for _, b in result.uart)
+    # The ack for sequence number 5 comes first, then the two echoes.
+    assert out.startswith(bytes.fromhex("7e43053a087e"))
+    echoes = m2.decode_stream(result.uart[6:])
+    assert [msg["payload"] for _, msg in echoes] == [bytes([1, 2, 0x7E, 0x7D]), b"\x0b"]
+    assert all(msg["src"] == 1 and msg["type"] == 6 for _, msg in echoes)
+
+
 # --- install -----------------------------------------------------------------------
 
 def one_line_error(done):

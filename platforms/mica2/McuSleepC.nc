@@ -56,8 +56,11 @@ implementation {
     MCUCR = (MCUCR & ~SLEEP_MASK) | mode | _BV(SE);
     /* The instruction after sei always runs before an interrupt, so an
      * interrupt that is already pending wakes the sleep at once instead of
-     * slipping in between. */
-    asm volatile("sei\n\tsleep\n\tcli" : : : "memory");
+     * slipping in between. The nop is for simavr 1.6, which takes a pending
+     * interrupt only two instructions after sei: without it, sleep would
+     * return at once and cli close the window again, for ever. On the mote
+     * it costs one cycle. */
+    asm volatile("sei\n\tsleep\n\tnop\n\tcli" : : : "memory");
     MCUCR &= ~_BV(SE);
   }
 

@@ -1,0 +1,2 @@
+COMPONENT=BlinkAppC
+include ../../support/make/Makerules

@@ -1,0 +1,2 @@
+COMPONENT=SerialCounterAppC
+include ../../../support/make/Makerules
