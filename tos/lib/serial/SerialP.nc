@@ -44,8 +44,15 @@ implementation {
 
   uint8_t rxBuf[RX_MAX];
   uint8_t rxLen;
+  uint16_t rxCrc;          /* over rxBuf[0 .. rxLen - 3]: all but the last two bytes */
   bool rxOverflow;
   bool rxLocked;           /* rxBuf holds a frame the deliver task has not read */
+
+  void rxReset() {
+    rxLen = 0;
+    rxCrc = 0;
+    rxOverflow = FALSE;
+  }
 
   task void startDoneTask() { signal SplitControl.startDone(SUCCESS); }
   task void stopDoneTask() { signal SplitControl.stopDone(SUCCESS); }
@@ -146,8 +153,7 @@ implementation {
     call UartStream.enableReceiveInterrupt();
     atomic {
       on = TRUE;
-      rxLen = 0;
-      rxOverflow = FALSE;
+      rxReset();
       rxLocked = FALSE;
     }
     post startDoneTask();
@@ -194,29 +200,25 @@ implementation {
     signal SerialFrame.received(start[0], start + 1, len - 1);
     atomic {
       rxLocked = FALSE;
-      rxLen = 0;
+      rxReset();
     }
   }
 
   async event void HdlcStream.delimiterReceived() {
-    uint8_t i, proto, minLen;
-    uint16_t crc = 0;
+    uint8_t proto, minLen;
 
     atomic {
       if (rxLocked)
         return;
       if (rxOverflow || rxLen < 4) {
-        rxLen = 0;
-        rxOverflow = FALSE;
+        rxReset();
         return;
       }
-      for (i = 0; i < rxLen - 2; i++)
-        crc = crcByte(crc, rxBuf[i]);
       proto = rxBuf[0];
       minLen = proto == SERIAL_PROTO_PACKET_ACK ? 5 : 4;   /* proto, [seq], dispatch, CRC */
-      if (crc != (rxBuf[rxLen - 2] | ((uint16_t)rxBuf[rxLen - 1] << 8)) || rxLen < minLen
+      if (rxCrc != (rxBuf[rxLen - 2] | ((uint16_t)rxBuf[rxLen - 1] << 8)) || rxLen < minLen
           || (proto != SERIAL_PROTO_PACKET_ACK && proto != SERIAL_PROTO_PACKET_NOACK)) {
-        rxLen = 0;
+        rxReset();
         return;
       }
       if (proto == SERIAL_PROTO_PACKET_ACK) {
@@ -229,14 +231,20 @@ implementation {
     post deliverTask();
   }
 
+  /* The CRC is folded in as bytes arrive, two bytes behind (the last two are
+   * the CRC itself), so that the flag's interrupt does not have to run it
+   * over the whole frame while the UART's two-byte buffer fills. */
   async event void HdlcStream.dataReceived(uint8_t b) {
     atomic {
       if (rxLocked)
         return;
-      if (rxLen < RX_MAX)
+      if (rxLen < RX_MAX) {
+        if (rxLen >= 2)
+          rxCrc = crcByte(rxCrc, rxBuf[rxLen - 2]);
         rxBuf[rxLen++] = b;
-      else
+      } else {
         rxOverflow = TRUE;
+      }
     }
   }
 
