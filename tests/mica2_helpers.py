@@ -1,19 +1,15 @@
 """Helpers for the Mica2 tests: building firmware and the simavr harness,
 running firmware in it, and a small TEP 113 decoder for what comes out of UART0.
 
-The decoder is a stand-in until the tests use the project's serial codec; it
-knows only the mote-to-PC data frame the serial stack sends:
-
-    7E | 45 | 00 | dest src len group type (7 bytes, big-endian) | payload
-       | CRC lo | CRC hi | 7E
-
-with 0x7D escapes (the next byte XOR 0x20) and CRC-16/XMODEM (poly 0x1021,
-init 0) over the unescaped bytes between the flags, without the CRC itself.
+UART0 captures are decoded with the project's own TEP 113 codec
+(tools/tinyos/serial.py), the one the dump tool uses.
 """
 
 import os
 import re
 import subprocess
+
+from tinyos import serial
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 APPS = os.path.join(ROOT, "apps")
@@ -25,10 +21,6 @@ CPU_HZ = 7372800
 CYCLES_PER_JIFFY = CPU_HZ // 32768          # one 32.768 kHz tick: 225 cycles
 CYCLES_PER_BINARY_MS = CPU_HZ // 1024       # one TMilli tick: 7200 cycles
 
-HDLC_FLAG = 0x7E
-HDLC_ESCAPE = 0x7D
-PROTO_PACKET_NOACK = 0x45
-DISPATCH_AM = 0x00
 
 
 def run(cmd, cwd=None, env=None):
@@ -107,87 +99,32 @@ def run_firmware(elf, cycles, uart_input=None):
     return Run(done.stdout)
 
 
-# --- TEP 113 -------------------------------------------------------------------------
-
-def crc16_xmodem(data, crc=0):
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else crc << 1
-            crc &= 0xFFFF
-    return crc
-
-
-def hdlc_frames(stream):
-    """Splits a byte stream at 0x7E flags and undoes the escapes.
-
-    stream is a sequence of bytes, or of (cycle, byte) pairs; yields
-    (cycle of the opening flag or None, unescaped frame bytes) for every
-    non-empty run between two flags. Bytes before the first flag are dropped.
-    """
-    frame = None
-    start = None
-    escaped = False
-    for item in stream:
-        cycle, b = item if isinstance(item, tuple) else (None, item)
-        if b == HDLC_FLAG:
-            if frame:
-                yield start, bytes(frame)
-            frame = bytearray()
-            start = cycle
-            escaped = False
-        elif frame is None:
-            continue
-        elif b == HDLC_ESCAPE:
-            escaped = True
-        else:
-            frame.append(b ^ 0x20 if escaped else b)
-            escaped = False
-
-
-class FrameError(ValueError):
-    pass
-
-
-def decode_frame(frame):
-    """A mote-to-PC serial AM frame (unescaped, without flags) as a dict."""
-    if len(frame) < 2 + 7 + 2:
-        raise FrameError("frame too short: %s" % frame.hex())
-    body, crc = frame[:-2], frame[-2] | frame[-1] << 8
-    if crc16_xmodem(body) != crc:
-        raise FrameError("bad CRC %04x (computed %04x) in %s" % (crc, crc16_xmodem(body), frame.hex()))
-    proto, dispatch, header, payload = body[0], body[1], body[2:9], body[9:]
-    if proto != PROTO_PACKET_NOACK or dispatch != DISPATCH_AM:
-        raise FrameError("not an AM data frame: protocol %02x dispatch %02x" % (proto, dispatch))
-    message = {
-        "dest": header[0] << 8 | header[1],
-        "src": header[2] << 8 | header[3],
-        "length": header[4],
-        "group": header[5],
-        "type": header[6],
-        "payload": bytes(payload),
-    }
-    if message["length"] != len(payload):
-        raise FrameError("length %d but %d payload bytes" % (message["length"], len(payload)))
-    return message
-
-
-def hdlc_encode(body):
-    """A whole frame for the wire: body, its CRC (low byte first), escapes, flags."""
-    crc = crc16_xmodem(body)
-    out = bytearray([HDLC_FLAG])
-    for b in bytes(body) + bytes([crc & 0xFF, crc >> 8]):
-        if b in (HDLC_FLAG, HDLC_ESCAPE):
-            out += bytes([HDLC_ESCAPE, b ^ 0x20])
-        else:
-            out.append(b)
-    out.append(HDLC_FLAG)
-    return bytes(out)
-
+# --- TEP 113, through the project's codec (tools/tinyos/serial.py) -------------------
 
 def decode_stream(stream):
-    """Every frame in a UART capture: a list of (cycle, message dict)."""
-    return [(cycle, decode_frame(frame)) for cycle, frame in hdlc_frames(stream)]
+    """Every good AM frame in a UART capture, as (cycle of its opening flag, dict).
+
+    stream is a sequence of bytes, or of (cycle, byte) pairs as the harness
+    reports them. A corrupt frame raises, naming what the decoder counted.
+    """
+    items = [item if isinstance(item, tuple) else (None, item) for item in stream]
+    decoder = serial.FrameDecoder()
+    frames = decoder.feed(bytes(b for _, b in items))
+    stats = decoder.stats
+    if stats.bad_crc or stats.bad_escape or stats.too_short or stats.unknown_protocol:
+        raise serial_error(stats)
+    out = []
+    for f in frames:
+        am = serial.parse_am(f)
+        out.append((items[f.offset][0], {"dest": am.dest, "src": am.src, "length": am.length,
+                                         "group": am.group, "type": am.type, "payload": am.payload}))
+    return out
+
+
+def serial_error(stats):
+    return ValueError("corrupt serial frames: %d bad CRC, %d bad escape, %d too short, "
+                      "%d unknown protocol" % (stats.bad_crc, stats.bad_escape, stats.too_short,
+                                               stats.unknown_protocol))
 
 
 # --- S-records -----------------------------------------------------------------------

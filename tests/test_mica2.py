@@ -11,6 +11,7 @@ import stat
 import pytest
 
 import mica2_helpers as m2
+from tinyos import serial
 
 BLINK_PERIODS = {0: 250, 1: 500, 2: 1000}        # binary ms, per LED
 SERIAL_COUNTER_PERIOD_MS = 100
@@ -137,8 +138,7 @@ def test_serial_counter_escapes_flag_bytes(counter_run):
     raw = [b for _, b in counter_run.uart]
     # Counter 0x7D and 0x7E went out escaped, and no frame lost its sync.
     assert raw.count(0x7D) >= 2
-    frames = list(m2.hdlc_frames(raw))
-    payloads = [m2.decode_frame(f)["payload"] for _, f in frames]
+    payloads = [msg["payload"] for _, msg in m2.decode_stream(raw)]
     assert b"\x00\x7d" in payloads and b"\x00\x7e" in payloads
 
 
@@ -217,8 +217,8 @@ def test_serial_receive_ack_and_echo(harness, tmp_path):
     done = m2.run(["make", "mica2"], cwd=str(app))
     assert done.returncode == 0, done.stderr
     header = bytes.fromhex("ffff0001") + bytes([4, 0x22, 6])
-    first = m2.hdlc_encode(bytes([0x44, 5, 0]) + header + bytes([1, 2, 0x7E, 0x7D]))
-    second = m2.hdlc_encode(bytes([0x45, 0]) + bytes.fromhex("ffff0001") + bytes([1, 0x22, 6, 0x0B]))
+    first = serial.frame(bytes([0x44, 5, 0]) + header + bytes([1, 2, 0x7E, 0x7D]))
+    second = serial.frame(bytes([0x45, 0]) + bytes.fromhex("ffff0001") + bytes([1, 0x22, 6, 0x0B]))
     feed = tmp_path / "in.bin"
     feed.write_bytes(first + bytes(60) + second)
     result = m2.run_firmware(str(app / "build" / "mica2" / "main.exe"), 3000000, str(feed))
@@ -310,12 +310,11 @@ def test_harness_rejects_non_avr_files(harness):
     assert done.returncode == 1 and "not for the AVR" in done.stderr
 
 
-def test_decoder_on_known_frame():
-    # TEP 113 mote-to-PC frame: AM type 6 from node 1 to broadcast, group 0x22.
-    raw = bytes.fromhex("7e4500ffff00010222060102" "7faf7e")
-    [(_, msg)] = m2.decode_stream(raw)
+def test_capture_decoding_names_corrupt_frames():
+    raw = bytearray(bytes.fromhex("7e4500ffff00010222060102" "7faf7e"))
+    [(_, msg)] = m2.decode_stream(bytes(raw))
     assert msg == {"dest": 0xFFFF, "src": 1, "length": 2, "group": 0x22, "type": 6,
                    "payload": b"\x01\x02"}
-    assert m2.crc16_xmodem(b"123456789") == 0x31C3
-    with pytest.raises(m2.FrameError):
-        m2.decode_frame(bytes.fromhex("4500ffff00010222060102" "7fae"))
+    raw[-2] ^= 1
+    with pytest.raises(ValueError, match="1 bad CRC"):
+        m2.decode_stream(bytes(raw))
