@@ -1,6 +1,7 @@
 """The simulator benchmark: the radio-counter application for 2 and for 100
-motes over one simulated hour, on the packet-level radio. Motes of the
-100-mote case stand on a 10 x 10 grid and hear their 8 neighbours."""
+motes over one simulated hour, on the packet-level radio. Motes stand on a
+square grid and hear their 8 neighbours. A scaling sweep then gives the cost
+per event from 10 to 1,000 motes, each case simulating 100 mote-hours."""
 
 import os
 import statistics
@@ -11,17 +12,22 @@ from . import simrun, topology
 APP = "tests/RadioCounter"
 
 
-def run(seconds=3600, repeat=5, cases=(2, 100), out=print):
+def measure(sim_dir, tmp, motes, seconds, repeat):
+    """Median events and wall seconds of `repeat` runs (seeds 1..repeat)."""
+    topo = os.path.join(tmp, "grid-%d.txt" % motes)
+    topology.write(topo, topology.grid_links(motes))
+    runs = [simrun.batch(sim_dir, motes=motes, seconds=seconds, seed=1 + i, topology=topo)
+            for i in range(repeat)]
+    return (statistics.median(int(r["events"]) for r in runs),
+            statistics.median(float(r["wall_seconds"]) for r in runs))
+
+
+def run(seconds=3600, repeat=5, cases=(2, 100), scaling=(10, 30, 300, 1000), out=print):
     sim_dir = simrun.build(APP)
     per_event = {}
     with tempfile.TemporaryDirectory() as tmp:
         for motes in cases:
-            topo = os.path.join(tmp, "grid-%d.txt" % motes)
-            topology.write(topo, topology.grid_links(motes))
-            runs = [simrun.batch(sim_dir, motes=motes, seconds=seconds, seed=1 + i, topology=topo)
-                    for i in range(repeat)]
-            events = statistics.median(int(r["events"]) for r in runs)
-            wall = statistics.median(float(r["wall_seconds"]) for r in runs)
+            events, wall = measure(sim_dir, tmp, motes, seconds, repeat)
             name = "radio_counter_%d_motes" % motes
             out("%s_sim_seconds: %d" % (name, seconds))
             out("%s_events: %d" % (name, events))
@@ -30,7 +36,10 @@ def run(seconds=3600, repeat=5, cases=(2, 100), out=print):
             out("%s_sim_to_wall: %.0f" % (name, seconds / wall))
             out("%s_ns_per_event: %.1f" % (name, 1e9 * wall / events))
             per_event[motes] = wall / events
-    if len(cases) == 2:
-        a, b = cases
-        out("cost_per_event_ratio_%d_to_%d: %.2f" % (b, a, per_event[b] / per_event[a]))
-    out("repeats_per_case: %d (medians shown)" % repeat)
+        if len(cases) == 2:
+            a, b = cases
+            out("cost_per_event_ratio_%d_to_%d: %.2f" % (b, a, per_event[b] / per_event[a]))
+        for motes in scaling:
+            events, wall = measure(sim_dir, tmp, motes, 100 * 3600 / motes, max(1, repeat // 2))
+            out("scaling_%d_motes_ns_per_event: %.1f" % (motes, 1e9 * wall / events))
+    out("repeats_per_case: %d (medians shown; scaling cases %d)" % (repeat, max(1, repeat // 2)))
