@@ -12,14 +12,20 @@ from . import simrun, topology
 APP = "tests/RadioCounter"
 
 
+MIN_TOTAL_WALL = 1.0   # short cases repeat until they add up to this much timing
+
+
 def measure(sim_dir, tmp, motes, seconds, repeat):
-    """Median events and wall seconds of `repeat` runs (seeds 1..repeat)."""
+    """Median events and wall seconds over at least `repeat` runs (seeds 1, 2, ...),
+    more while they add up to under MIN_TOTAL_WALL seconds."""
     topo = os.path.join(tmp, "grid-%d.txt" % motes)
     topology.write(topo, topology.grid_links(motes))
-    runs = [simrun.batch(sim_dir, motes=motes, seconds=seconds, seed=1 + i, topology=topo)
-            for i in range(repeat)]
+    runs = []
+    while len(runs) < repeat or sum(float(r["wall_seconds"]) for r in runs) < MIN_TOTAL_WALL:
+        runs.append(simrun.batch(sim_dir, motes=motes, seconds=seconds, seed=1 + len(runs) % repeat,
+                                 topology=topo))
     return (statistics.median(int(r["events"]) for r in runs),
-            statistics.median(float(r["wall_seconds"]) for r in runs))
+            statistics.median(float(r["wall_seconds"]) for r in runs), len(runs))
 
 
 def run(seconds=3600, repeat=5, cases=(2, 100), scaling=(10, 30, 300, 1000), out=print):
@@ -27,8 +33,9 @@ def run(seconds=3600, repeat=5, cases=(2, 100), scaling=(10, 30, 300, 1000), out
     per_event = {}
     with tempfile.TemporaryDirectory() as tmp:
         for motes in cases:
-            events, wall = measure(sim_dir, tmp, motes, seconds, repeat)
+            events, wall, runs = measure(sim_dir, tmp, motes, seconds, repeat)
             name = "radio_counter_%d_motes" % motes
+            out("%s_runs: %d" % (name, runs))
             out("%s_sim_seconds: %d" % (name, seconds))
             out("%s_events: %d" % (name, events))
             out("%s_wall_seconds: %.4f" % (name, wall))
@@ -40,6 +47,6 @@ def run(seconds=3600, repeat=5, cases=(2, 100), scaling=(10, 30, 300, 1000), out
             a, b = cases
             out("cost_per_event_ratio_%d_to_%d: %.2f" % (b, a, per_event[b] / per_event[a]))
         for motes in scaling:
-            events, wall = measure(sim_dir, tmp, motes, 100 * 3600 / motes, max(1, repeat // 2))
+            events, wall, _ = measure(sim_dir, tmp, motes, 100 * 3600 / motes, max(1, repeat // 2))
             out("scaling_%d_motes_ns_per_event: %.1f" % (motes, 1e9 * wall / events))
-    out("repeats_per_case: %d (medians shown; scaling cases %d)" % (repeat, max(1, repeat // 2)))
+    out("figures: medians over the runs of each case")
