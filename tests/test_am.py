@@ -1,12 +1,15 @@
 """TEP 116 active messages over the simulated radio (apps/tests/TestAM):
 mote 0 sends, each round, a broadcast on type 10 (and at once a second one,
-which must be refused), and a unicast on type 11 to mote 1 or 2 in turn."""
+which must be refused), and a unicast on type 11 to mote 1 or 2 in turn.
+Round 5's unicast is cancelled while it waits in the AM queue, round 6's
+broadcast while it is in backoff on the radio."""
 
 import pytest
 from TOSSIM import Tossim
 
-SUCCESS, ESIZE, EOFF, EBUSY = 0, 2, 4, 5
+SUCCESS, FAIL, ESIZE, EOFF, EBUSY = 0, 1, 2, 4, 5
 ROUNDS = 20
+CANCEL_QUEUED, CANCEL_ON_RADIO = 5, 6
 
 
 def run_am(sim_app, ideal=True):
@@ -51,21 +54,30 @@ def test_send_done_follows_every_accepted_send(ideal_run):
     assert v(ideal_run, 0, "sendDoneErrors") == 0
 
 
+def test_cancel_is_answered_by_send_done_with_ecancel(ideal_run):
+    assert v(ideal_run, 0, "cancelQueued") == SUCCESS
+    assert v(ideal_run, 0, "cancelOnRadio") == SUCCESS
+    assert v(ideal_run, 0, "cancelNothing") == FAIL
+    assert v(ideal_run, 0, "cancelled") == 2
+
+
 def test_broadcast_reaches_every_mote_and_unicast_only_its_destination(ideal_run):
+    # round 6's broadcast was cancelled; round 5's unicast (odd: to mote 1) too
     for mote in (1, 2):
-        assert v(ideal_run, mote, "receivedA") == ROUNDS
-        assert v(ideal_run, mote, "receivedB") == ROUNDS // 2
+        assert v(ideal_run, mote, "receivedA") == ROUNDS - 1
         assert v(ideal_run, mote, "lastSource") == 0
+    assert v(ideal_run, 1, "receivedB") == ROUNDS // 2 - 1
+    assert v(ideal_run, 2, "receivedB") == ROUNDS // 2
     assert v(ideal_run, 0, "receivedA") == 0        # a mote does not hear itself
 
 
 def test_snoop_gets_unicasts_for_other_motes(ideal_run):
-    for mote in (1, 2):
-        assert v(ideal_run, mote, "snoopedB") == ROUNDS // 2
+    assert v(ideal_run, 1, "snoopedB") == ROUNDS // 2
+    assert v(ideal_run, 2, "snoopedB") == ROUNDS // 2 - 1
 
 
 def test_unicasts_are_acknowledged(ideal_run):
-    assert v(ideal_run, 0, "acked") == ROUNDS
+    assert v(ideal_run, 0, "acked") == ROUNDS - 1
 
 
 def test_receive_buffer_swap(ideal_run):

@@ -129,13 +129,20 @@ def test_links_can_be_removed_and_queried(sim_app):
 def test_turned_off_mote_stops_and_turns_on_again(sim_app):
     t = sim(sim_app, both_ways((0, 1)), 2, ideal=True)
     t.runFor(10)
-    t.getNode(1).turnOff()
-    before = t.getNode(1).radioStats()["rx_packets"]
-    sent_before = t.getNode(1).radioStats()["tx_packets"]
+    mote = t.getNode(1)
+    mote.turnOff()
+    before = mote.radioStats()
     t.runFor(10)
-    assert not t.getNode(1).isOn()
-    assert t.getNode(1).radioStats()["rx_packets"] == before
-    assert t.getNode(1).radioStats()["tx_packets"] <= sent_before + 1
+    assert not mote.isOn()
+    assert mote.radioStats()["rx_packets"] == before["rx_packets"]
+    assert mote.radioStats()["tx_packets"] <= before["tx_packets"] + 1
+    # As in TOSSIM, the events a mote missed while off are gone (its timers
+    # stopped), but its radio listens again as before.
+    mote.turnOn()
+    t.runFor(10)
+    assert mote.isOn()
+    assert mote.radioStats()["rx_packets"] > before["rx_packets"] + 30
+    assert mote.radioStats()["tx_packets"] <= before["tx_packets"] + 1
 
 
 def test_a_thousand_motes_in_one_process(sim_app, tmp_path):

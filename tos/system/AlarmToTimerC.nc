@@ -17,8 +17,10 @@ implementation {
   }
 
   task void fired() {
-    if (!m_running)
-      return;   /* stopped after the alarm fired but before this task ran */
+    /* Stopped, or started again, after the alarm fired but before this task
+     * ran: that alarm no longer counts. */
+    if (!m_running || call Alarm.isRunning())
+      return;
     if (m_oneshot)
       m_running = FALSE;
     else

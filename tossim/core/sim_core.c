@@ -390,6 +390,7 @@ void sim_mote_turn_on(int mote)
     return;
   motes[mote].on = 1;
   sim_energy_power(mote, 1);
+  sim_radio_mote_on(mote);
 }
 
 void sim_mote_set_clock_offset(int mote, uint32_t ticks) { motes[mote].clock_offset = ticks; }

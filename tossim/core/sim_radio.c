@@ -35,6 +35,7 @@ enum { MAC_IDLE, MAC_BACKOFF, MAC_TX };
 
 typedef struct {
   uint8_t listening;
+  uint8_t listening_before_off;   /* restored when the mote is turned on again */
   uint8_t mac;
   int audible;              /* transmissions this radio hears right now */
   tx_t *rx_current;
@@ -494,8 +495,6 @@ int sim_radio_cancel(void)
   tx_release(s->pending);
   s->pending = NULL;
   s->mac = MAC_IDLE;
-  if (on_send_done)
-    on_send_done(-1, 0);
   return 0;
 }
 
@@ -504,6 +503,7 @@ int sim_radio_busy(void) { return radios[sim_current_node].pending != NULL; }
 void sim_radio_mote_off(int mote)
 {
   radio_t *r = &radios[mote];
+  r->listening_before_off = r->listening;
   r->listening = 0;
   r->rx_current = NULL;
   if (r->mac == MAC_BACKOFF) {
@@ -512,6 +512,12 @@ void sim_radio_mote_off(int mote)
     r->pending = NULL;
     r->mac = MAC_IDLE;
   }
+  energy_state(mote);
+}
+
+void sim_radio_mote_on(int mote)
+{
+  radios[mote].listening = radios[mote].listening_before_off;
   energy_state(mote);
 }
 

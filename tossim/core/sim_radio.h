@@ -37,7 +37,7 @@ typedef struct {
 
 /* The nesC radio driver registers these; they run in the mote's context. */
 typedef void (*sim_radio_receive_fn)(const uint8_t *frame, uint8_t len, int8_t strength);
-/* error is 0 when the frame went on the air, -1 when it was cancelled. */
+/* Runs when a frame has left the air (error 0), or when the mote was off. */
 typedef void (*sim_radio_send_done_fn)(int error, int acked);
 
 int sim_radio_init(int motes);
@@ -61,9 +61,14 @@ void sim_radio_listen(int on);
 /* Queues one frame (header + payload) for the current mote; dest decides
  * whether the frame carries a link-layer ack. */
 int sim_radio_send(const uint8_t *frame, uint8_t len, uint16_t dest);
+/* Takes back a frame still in backoff: 0, and no send-done follows; -1 when
+ * there is none or it is already on the air. */
 int sim_radio_cancel(void);
 int sim_radio_busy(void);
+/* A mote powered off stops listening and drops a frame in backoff; powered
+ * on again, its radio is as it was. */
 void sim_radio_mote_off(int mote);
+void sim_radio_mote_on(int mote);
 
 sim_time_t sim_radio_airtime(uint8_t frame_len, int unicast);
 void sim_radio_stats(int mote, sim_radio_stats_t *out);

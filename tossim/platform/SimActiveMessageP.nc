@@ -52,14 +52,21 @@ implementation {
       rxMsg = signal Snoop.receive[hdr->type](msg, msg->data, payloadLen);
   }
 
-  void radioSendDone(int error, int acked) {
+  void sendDone(error_t error) {
     message_t* msg = txMsg;
     if (msg == NULL)
       return;
     txMsg = NULL;
-    getMetadata(msg)->ack = acked ? 1 : 0;
-    signal AMSend.sendDone[getHeader(msg)->type](msg, error ? ECANCEL : SUCCESS);
+    signal AMSend.sendDone[getHeader(msg)->type](msg, error);
   }
+
+  void radioSendDone(int error, int acked) {
+    if (txMsg != NULL)
+      getMetadata(txMsg)->ack = acked ? 1 : 0;
+    sendDone(error ? FAIL : SUCCESS);
+  }
+
+  task void cancelDone() { sendDone(ECANCEL); }
 
   void controlDone(sim_event_t* e) {
     if (state == S_STARTING) {
@@ -122,10 +129,13 @@ implementation {
     return SUCCESS;
   }
 
+  /* Only a frame still in backoff can be taken back; its sendDone, with
+   * ECANCEL, comes from a task as TEP 116 asks. */
   command error_t AMSend.cancel[am_id_t id](message_t* msg) {
-    if (msg != txMsg)
+    if (msg != txMsg || sim_radio_cancel() != 0)
       return FAIL;
-    return sim_radio_cancel() == 0 ? SUCCESS : FAIL;
+    post cancelDone();
+    return SUCCESS;
   }
 
   command uint8_t AMSend.maxPayloadLength[am_id_t id]() { return call Packet.maxPayloadLength(); }

@@ -13,7 +13,11 @@ module TestAMC @safe() {
   }
 }
 implementation {
-  enum { ROUNDS = 20 };
+  enum {
+    ROUNDS = 20,
+    CANCEL_QUEUED = 5,    /* this round's unicast is cancelled while queued */
+    CANCEL_ON_RADIO = 6,  /* this round's broadcast is cancelled in backoff */
+  };
 
   message_t msgA, msgB;
   message_t spare[2];
@@ -28,6 +32,10 @@ implementation {
   uint16_t busyRefusals;     /* EBUSY while a send was pending */
   uint16_t sendDones;
   uint16_t acked;
+  uint16_t cancelled;        /* sendDones with ECANCEL */
+  error_t cancelQueued;      /* SUCCESS expected */
+  error_t cancelOnRadio;     /* SUCCESS expected */
+  error_t cancelNothing;     /* FAIL expected: that buffer is not being sent */
   uint8_t rounds;
 
   /* Receivers' results. */
@@ -73,23 +81,36 @@ implementation {
       return;
     }
     trySend(TRUE, &msgA, AM_BROADCAST_ADDR);
+    if (rounds == CANCEL_ON_RADIO)
+      cancelOnRadio = call SendA.cancel(&msgA);
     trySend(TRUE, &msgA, AM_BROADCAST_ADDR);      /* still pending: EBUSY */
     trySend(FALSE, &msgB, (rounds & 1) ? 1 : 2);  /* 1 hears its own, snoops 2's */
+    if (rounds == CANCEL_QUEUED)
+      cancelQueued = call SendB.cancel(&msgB);
+    if (rounds == 1)
+      cancelNothing = call SendB.cancel(&spare[0]);
   }
 
-  event void SendA.sendDone(message_t* msg, error_t err) {
+  void countDone(error_t err) {
     sendDones++;
-    if (rounds == 0)
-      offSendDone = err;
+    if (err == ECANCEL)
+      cancelled++;
     else if (err != SUCCESS)
       sendDoneErrors++;
   }
 
+  event void SendA.sendDone(message_t* msg, error_t err) {
+    if (rounds == 0) {
+      sendDones++;
+      offSendDone = err;
+    } else {
+      countDone(err);
+    }
+  }
+
   event void SendB.sendDone(message_t* msg, error_t err) {
-    sendDones++;
-    if (err != SUCCESS)
-      sendDoneErrors++;
-    if (call Acks.wasAcked(msg))
+    countDone(err);
+    if (err == SUCCESS && call Acks.wasAcked(msg))
       acked++;
   }
 
