@@ -61,6 +61,28 @@ void sim_set_error(const char *fmt, ...)
 
 const char *sim_last_error(void) { return last_error; }
 
+static void out_of_memory(const char *what)
+{
+  fprintf(stderr, "tossim: out of memory for %s\n", what);
+  abort();
+}
+
+void *sim_must_realloc(void *ptr, size_t size, const char *what)
+{
+  void *p = realloc(ptr, size);
+  if (!p)
+    out_of_memory(what);
+  return p;
+}
+
+void *sim_must_calloc(size_t size, const char *what)
+{
+  void *p = calloc(1, size);
+  if (!p)
+    out_of_memory(what);
+  return p;
+}
+
 /* ---- random stream (splitmix64) -------------------------------------- */
 
 static uint64_t splitmix64(uint64_t *state)
@@ -252,14 +274,8 @@ void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
     }
   }
   if (heap_len == heap_cap) {
-    size_t cap = heap_cap ? heap_cap * 2 : 1024;
-    slot_t *grown = realloc(heap, cap * sizeof *grown);
-    if (!grown) {
-      fprintf(stderr, "tossim: out of memory growing the event queue\n");
-      abort();
-    }
-    heap = grown;
-    heap_cap = cap;
+    heap_cap = heap_cap ? heap_cap * 2 : 1024;
+    heap = sim_must_realloc(heap, heap_cap * sizeof *heap, "the event queue");
   }
   e->heap_pos = IN_HEAP;
   heap[heap_len].time = e->time;

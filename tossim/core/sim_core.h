@@ -107,6 +107,11 @@ void sim_dbg(const char *channels, const char *fmt, ...) __attribute__((format(p
 void sim_main_start_mote(void);
 int sim_app_max_motes(void);
 
+/* Memory for the middle of a run, where there is no caller to hand an error
+ * to: on failure they print what was wanted and abort. */
+void *sim_must_realloc(void *ptr, size_t size, const char *what);
+void *sim_must_calloc(size_t size, const char *what);
+
 /* Errors for the caller to print: the last one, as one line. */
 const char *sim_last_error(void);
 void sim_set_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));

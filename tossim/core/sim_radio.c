@@ -280,15 +280,10 @@ static void energy_state(int mote)
 static tx_t *tx_alloc(void)
 {
   tx_t *t = free_tx;
-  if (t) {
+  if (t)
     free_tx = t->next_free;
-  } else {
-    t = calloc(1, sizeof *t);
-    if (!t) {
-      fprintf(stderr, "tossim: out of memory for a transmission\n");
-      abort();
-    }
-  }
+  else
+    t = sim_must_calloc(sizeof *t, "a transmission");
   t->refs = 1;
   t->n_heard = 0;
   t->acked = 0;
@@ -320,15 +315,10 @@ static void delivery_handle(sim_event_t *e)
 static void deliver(tx_t *t, int dst, float gain)
 {
   delivery_t *d = free_deliveries;
-  if (d) {
+  if (d)
     free_deliveries = d->next_free;
-  } else {
-    d = calloc(1, sizeof *d);
-    if (!d) {
-      fprintf(stderr, "tossim: out of memory for a delivery\n");
-      abort();
-    }
-  }
+  else
+    d = sim_must_calloc(sizeof *d, "a delivery");
   sim_event_init(&d->ev, SIM_EV_RADIO_RX, delivery_handle);
   d->ev.force = 1;
   d->tx = t;
@@ -342,14 +332,8 @@ static void deliver(tx_t *t, int dst, float gain)
 static void add_heard(tx_t *t, uint16_t mote)
 {
   if (t->n_heard == t->cap_heard) {
-    int cap = t->cap_heard ? 2 * t->cap_heard : 16;
-    uint16_t *grown = realloc(t->heard, (size_t)cap * sizeof *grown);
-    if (!grown) {
-      fprintf(stderr, "tossim: out of memory for receivers\n");
-      abort();
-    }
-    t->heard = grown;
-    t->cap_heard = cap;
+    t->cap_heard = t->cap_heard ? 2 * t->cap_heard : 16;
+    t->heard = sim_must_realloc(t->heard, (size_t)t->cap_heard * sizeof *t->heard, "receivers");
   }
   t->heard[t->n_heard++] = mote;
 }

@@ -44,12 +44,7 @@ sim_time_t sim_serial_write(const uint8_t *buf, uint16_t len)
     size_t cap = p->cap ? p->cap : 4096;
     while (cap < p->len + len)
       cap *= 2;
-    uint8_t *grown = realloc(p->bytes, cap);
-    if (!grown) {
-      fprintf(stderr, "tossim: out of memory for serial output\n");
-      abort();
-    }
-    p->bytes = grown;
+    p->bytes = sim_must_realloc(p->bytes, cap, "serial output");
     p->cap = cap;
   }
   memcpy(p->bytes + p->len, buf, len);
