@@ -211,7 +211,7 @@ static void heap_pop(void)
 
 static int slot_live(const slot_t *s)
 {
-  return s->e->heap_pos == IN_HEAP && s->e->seq == s->seq;
+  return s->e->queued_in == IN_HEAP && s->e->seq == s->seq;
 }
 
 /* Drops cancelled slots from the top, so heap[0] (if any) is a live event. */
@@ -255,9 +255,9 @@ void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
 
 void sim_queue_cancel(sim_event_t *e)
 {
-  if (e->heap_pos >= IN_LANE)
-    lane_remove(&lanes[e->heap_pos - IN_LANE], e);
-  e->heap_pos = NOT_QUEUED;   /* a heap slot, if any, is now stale */
+  if (e->queued_in >= IN_LANE)
+    lane_remove(&lanes[e->queued_in - IN_LANE], e);
+  e->queued_in = NOT_QUEUED;   /* a heap slot, if any, is now stale */
 }
 
 void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
@@ -268,7 +268,7 @@ void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
   e->mote = mote;
   for (size_t i = 0; i < N_LANES; i++) {
     if (e->time == now + lanes[i].delay) {
-      e->heap_pos = IN_LANE + (int32_t)i;
+      e->queued_in = IN_LANE + (int32_t)i;
       lane_append(&lanes[i], e);
       return;
     }
@@ -277,7 +277,7 @@ void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when)
     heap_cap = heap_cap ? heap_cap * 2 : 1024;
     heap = sim_must_realloc(heap, heap_cap * sizeof *heap, "the event queue");
   }
-  e->heap_pos = IN_HEAP;
+  e->queued_in = IN_HEAP;
   heap[heap_len].time = e->time;
   heap[heap_len].seq = e->seq;
   heap[heap_len].e = e;
@@ -322,7 +322,7 @@ static sim_event_t *take_next(sim_time_t until)
     lane_remove(from, best);
   else
     heap_pop();
-  best->heap_pos = NOT_QUEUED;
+  best->queued_in = NOT_QUEUED;
   return best;
 }
 

@@ -36,7 +36,7 @@ enum {
 typedef struct sim_event {
   sim_time_t time;
   uint64_t seq;        /* insertion order: equal times run first in, first out */
-  int32_t heap_pos;    /* where it is queued; 0: nowhere, so a zeroed event is valid */
+  int32_t queued_in;    /* where it is queued; 0: nowhere, so a zeroed event is valid */
   struct sim_event *prev, *next;   /* in a FIFO lane of the queue */
   uint16_t mote;
   uint8_t kind;
@@ -64,7 +64,7 @@ void sim_event_init(sim_event_t *e, uint8_t kind, void (*handle)(sim_event_t *))
 void sim_queue_insert_for(sim_event_t *e, uint16_t mote, sim_time_t when);
 void sim_queue_insert(sim_event_t *e, sim_time_t when);   /* for the current mote */
 void sim_queue_cancel(sim_event_t *e);
-static inline int sim_event_queued(const sim_event_t *e) { return e->heap_pos != 0; }
+static inline int sim_event_queued(const sim_event_t *e) { return e->queued_in != 0; }
 
 /* Runs the earliest event; returns 0 when the queue is empty. */
 int sim_run_next_event(void);

@@ -12,13 +12,19 @@ typedef struct {
   float loss;
 } link_t;
 
+typedef struct {
+  uint16_t dst;
+  float gain;               /* the link as it was when the frame started */
+  float loss;
+} hearer_t;
+
 typedef struct tx {
   struct tx *next_free;
   int refs;
   uint16_t src, dest;
   uint8_t len;
   uint8_t frame[SIM_RADIO_MAX_FRAME];
-  uint16_t *heard;          /* receivers whose radio heard the frame start */
+  hearer_t *heard;          /* receivers whose radio heard the frame start */
   int n_heard, cap_heard;
   int acked;
   sim_event_t end;
@@ -329,13 +335,13 @@ static void deliver(tx_t *t, int dst, float gain)
   sim_queue_insert_for(&d->ev, (uint16_t)dst, sim_time());
 }
 
-static void add_heard(tx_t *t, uint16_t mote)
+static void add_heard(tx_t *t, const link_t *l)
 {
   if (t->n_heard == t->cap_heard) {
     t->cap_heard = t->cap_heard ? 2 * t->cap_heard : 16;
     t->heard = sim_must_realloc(t->heard, (size_t)t->cap_heard * sizeof *t->heard, "receivers");
   }
-  t->heard[t->n_heard++] = mote;
+  t->heard[t->n_heard++] = (hearer_t){ l->dst, l->gain, l->loss };
 }
 
 static void start_tx(int src)
@@ -359,7 +365,7 @@ static void start_tx(int src)
     radio_t *r = &radios[dst];
     if (!r->listening || !sim_mote_is_on(dst))
       continue;
-    add_heard(t, dst);
+    add_heard(t, &s->links[i]);
     r->audible++;
     if (ideal)
       continue;
@@ -374,7 +380,7 @@ static void start_tx(int src)
     }
   }
   sim_queue_insert_for(&t->end, (uint16_t)src,
-                       sim_time() + sim_radio_airtime(t->len, t->dest != 0xffff));
+                       sim_time() + sim_radio_airtime(t->len, t->dest != SIM_RADIO_BROADCAST));
 }
 
 static void tx_end_handle(sim_event_t *e)
@@ -384,33 +390,28 @@ static void tx_end_handle(sim_event_t *e)
   radio_t *s = &radios[src];
 
   for (int i = 0; i < t->n_heard; i++) {
-    uint16_t dst = t->heard[i];
-    radio_t *r = &radios[dst];
+    const hearer_t *h = &t->heard[i];
+    radio_t *r = &radios[h->dst];
+    int received = 0;
     r->audible--;
-    link_t *l = find_link(src, dst);
-    float gain = l ? l->gain : 0.0f;
     if (ideal) {
-      if (r->listening)
-        deliver(t, dst, gain);
-      else
+      received = r->listening;
+      if (!received)
         r->stats.rx_missed++;
     } else if (r->rx_current == t) {
       r->rx_current = NULL;
-      if (!r->rx_ok) {
+      if (!r->rx_ok)
         r->stats.rx_collided++;
-      } else if (l && l->loss > 0.0f && sim_random_unit() < l->loss) {
+      else if (h->loss > 0.0f && sim_random_unit() < h->loss)
         r->stats.rx_lost++;
-      } else {
-        deliver(t, dst, gain);
-        if (dst == t->dest)
-          t->acked = 1;
-      }
+      else
+        received = 1;
     }
-  }
-  if (ideal && t->dest != 0xffff) {
-    for (int i = 0; i < t->n_heard; i++)
-      if (t->heard[i] == t->dest)
+    if (received) {
+      deliver(t, h->dst, h->gain);
+      if (h->dst == t->dest)
         t->acked = 1;
+    }
   }
   if (t->acked)
     s->stats.acked++;
@@ -455,7 +456,7 @@ int sim_radio_send(const uint8_t *frame, uint8_t len, uint16_t dest)
 {
   int mote = sim_current_node;
   radio_t *s = &radios[mote];
-  if (s->pending || len > SIM_RADIO_MAX_FRAME)
+  if (s->pending)
     return -1;
   tx_t *t = tx_alloc();
   t->src = (uint16_t)mote;

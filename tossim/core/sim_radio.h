@@ -22,7 +22,8 @@
 #define SIM_RADIO_SYNC_BYTES 2
 #define SIM_RADIO_CRC_BYTES 2
 #define SIM_RADIO_ACK_BYTES 16
-#define SIM_RADIO_MAX_FRAME 262            /* 7-byte header + 255 payload */
+#define SIM_RADIO_MAX_FRAME 255            /* header + payload; the length is a byte */
+#define SIM_RADIO_BROADCAST 0xffff
 #define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
 
 typedef struct {
@@ -60,7 +61,7 @@ int sim_radio_load_topology(const char *path);
 void sim_radio_listen(int on);
 /* Queues one frame (header + payload) for the current mote; dest decides
  * whether the frame carries a link-layer ack. */
-int sim_radio_send(const uint8_t *frame, uint8_t len, uint16_t dest);
+int sim_radio_send(const uint8_t *frame, uint8_t len, uint16_t dest);   /* -1: one is pending */
 /* Takes back a frame still in backoff: 0, and no send-done follows; -1 when
  * there is none or it is already on the air. */
 int sim_radio_cancel(void);
