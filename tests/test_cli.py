@@ -96,3 +96,32 @@ def test_malformed_topology_through_the_cli(sim_app, tmp_path):
     done = run([LIGHTGRID, "sim", "--motes", "2", "--topology", str(topo)])
     assert done.returncode == 2
     assert "t.txt:2: mote id 'one'" in done.stderr
+
+
+def test_dump_reads_a_live_port():
+    """A pseudo-terminal stands in for the MIB510's serial port."""
+    import pty
+    import select
+    import subprocess
+    import tty
+    master, slave = pty.openpty()
+    tty.setraw(slave)
+    proc = subprocess.Popen([LIGHTGRID, "dump", "--port", os.ttyname(slave), "--message", REPORT],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        # Like a mote, send every 0.2 s (opening the port flushes what came
+        # before): line noise, a too-short frame, then a report from mote 4.
+        for _ in range(150):
+            os.write(master, b"\x00\x7E\x41" + serial.encode_am(7, bytes(range(18)), src=4))
+            ready, _, _ = select.select([proc.stdout], [], [], 0.2)
+            if ready:
+                break
+        assert ready, "no record within 30 s"
+        rec = json.loads(proc.stdout.readline())
+        assert rec["src"] == 4 and rec["am_type"] == 7 and rec["node"] == 0x0001
+        assert rec["sent"] == 0x02030405
+    finally:
+        proc.kill()
+        proc.wait()
+        os.close(master)
+        os.close(slave)

@@ -136,6 +136,7 @@ def cmd_dump(args):
 
 
 def dump_port(args, cls):
+    """Prints a JSON record a line for every good frame from a live port, until ^C."""
     try:
         import serial as pyserial
     except ImportError:
@@ -148,13 +149,8 @@ def dump_port(args, cls):
     decoder = tos_serial.FrameDecoder()
     try:
         while True:
-            chunk = port.read(256)
-            for f in decoder.feed(chunk):
-                recs, _ = dump.decode_stream(tos_serial.frame(bytes([f.protocol])
-                                                              + (bytes([f.seq]) if f.seq is not None else b"")
-                                                              + bytes([f.dispatch]) + f.data), cls)
-                for r in recs:
-                    print(json.dumps(r), flush=True)
+            for r in dump.records_of(decoder.feed(port.read(256)), decoder.stats, cls):
+                print(json.dumps(r), flush=True)
     except KeyboardInterrupt:
         pass
 

@@ -27,30 +27,40 @@ def message_class(spec):
         raise DumpError(str(e))
 
 
-def decode_stream(data, cls=None):
-    """Records for every good AM frame, and the decoder's counts.
-    Frames of another AM type than cls's are kept with their raw payload."""
-    frames, stats = serial.decode_frames(data)
+def record(frame, cls=None):
+    """The record of one data frame; ValueError if it holds no AM packet.
+    A payload of another AM type than cls's is kept raw, as hex."""
+    am = serial.parse_am(frame)
+    rec = {"offset": frame.offset, "src": am.src, "dest": am.dest, "group": am.group,
+           "am_type": am.type}
+    if cls is not None and am.type == cls.get_amType():
+        try:
+            rec.update(messages.decode(cls, am.payload))
+            return rec
+        except messages.MessageError:
+            pass
+    rec["payload"] = am.payload.hex()
+    return rec
+
+
+def records_of(frames, stats, cls=None):
+    """Records for the good AM frames among `frames`; a data frame without a
+    whole AM packet is counted in stats as too short."""
     records = []
     for f in frames:
         if f.protocol == serial.PROTO_ACK:
             continue
         try:
-            am = serial.parse_am(f)
-        except ValueError as e:
+            records.append(record(f, cls))
+        except ValueError:
             stats.too_short += 1
-            continue
-        rec = {"offset": f.offset, "src": am.src, "dest": am.dest, "group": am.group,
-               "am_type": am.type}
-        if cls is not None and am.type == cls.get_amType():
-            try:
-                rec.update(messages.decode(cls, am.payload))
-            except messages.MessageError:
-                rec["payload"] = am.payload.hex()
-        else:
-            rec["payload"] = am.payload.hex()
-        records.append(rec)
-    return records, stats
+    return records
+
+
+def decode_stream(data, cls=None):
+    """Records for every good AM frame in a byte string, and the decoder's counts."""
+    frames, stats = serial.decode_frames(data)
+    return records_of(frames, stats, cls), stats
 
 
 def corrupt_count(stats):
