@@ -35,8 +35,9 @@ def test_a_pending_task_cannot_be_posted_twice(sim_app):
 def test_each_task_is_one_event_and_the_queue_drains(sim_app):
     t = Tossim([], app=sim_app("tests/TestScheduler"), motes=1)
     t.getNode(0).bootAtTime(0)
-    ran = 0
-    while t.runNextEvent() and t.time() < t.ticksPerSecond():
-        ran += 1
-    # boot, then one event for each of the five task runs
+    while t.runNextEvent():
+        pass
+    # boot, then one event for each of the five task runs, 100 ticks apart
+    assert t.eventsRun() == 1 + 5
+    assert t.time() == 5 * 100
     assert var(t.getNode(0), "logged") == 5
