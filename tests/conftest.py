@@ -10,17 +10,15 @@ for sub in ("tools", os.path.join("tossim", "python")):
     if path not in sys.path:
         sys.path.insert(0, path)
 
+from drl import simrun  # noqa: E402  (needs the path above)
+
 _built = {}
 
 
 def build_sim(app):
     """Builds apps/<app> for the simulator once per test session; returns its build/sim."""
     if app not in _built:
-        app_dir = os.path.join(ROOT, "apps", app)
-        done = subprocess.run(["make", "-s", "sim"], cwd=app_dir, capture_output=True, text=True)
-        if done.returncode != 0:
-            raise RuntimeError("make sim in %s failed:\n%s" % (app_dir, done.stderr))
-        _built[app] = os.path.join(app_dir, "build", "sim")
+        _built[app] = simrun.build(app)
     return _built[app]
 
 

@@ -11,15 +11,15 @@ class RunError(RuntimeError):
 
 
 def app_dir(app):
-    d = os.path.join(paths.ROOT, "apps", app)
+    apps = os.path.join(paths.ROOT, "apps")
+    d = os.path.join(apps, app)
     if not os.path.isfile(os.path.join(d, "Makefile")):
-        known = sorted(os.path.relpath(os.path.join(r), os.path.join(paths.ROOT, "apps"))
-                       for r, _, files in os.walk(os.path.join(paths.ROOT, "apps")) if "Makefile" in files)
+        known = sorted(os.path.relpath(r, apps) for r, _, files in os.walk(apps) if "Makefile" in files)
         raise RunError("no application '%s' (known: %s)" % (app, ", ".join(known)))
     return d
 
 
-def build(app, quiet=True):
+def build(app):
     """`make sim` for apps/<app>; returns its build/sim directory."""
     d = app_dir(app)
     done = subprocess.run(["make", "-s", "sim"], cwd=d, capture_output=True, text=True)
