@@ -1,13 +1,21 @@
-"""The simulator benchmark: the radio-counter application for 2 and for 100
-motes over one simulated hour, on the packet-level radio. Motes stand on a
-square grid and hear their 8 neighbours. A scaling sweep then gives the cost
-per event from 10 to 1,000 motes, each case simulating 100 mote-hours."""
+"""The simulator benchmarks.
+
+radio-counter: the radio-counter application for 2 and for 100 motes over one
+simulated hour, on the packet-level radio. Motes stand on a square grid and
+hear their 8 neighbours. A scaling sweep then gives the cost per event from 10
+to 1,000 motes, each case simulating 100 mote-hours.
+
+lightgrid: one light-grid run of each learner, 60,000 iterations of the 5
+motes of Setting 2 (deterministic), with the ideal channel and with the
+packet-level radio; the wall time of the simulation itself (simapp's own
+clock, so process start-up is not counted), and what 2,000 such runs cost on
+this machine's cores."""
 
 import os
 import statistics
 import tempfile
 
-from . import simrun, topology
+from . import experiment, simrun, topology
 
 APP = "tests/RadioCounter"
 
@@ -26,6 +34,26 @@ def measure(sim_dir, tmp, motes, seconds, repeat):
                                  topology=topo))
     return (statistics.median(int(r["events"]) for r in runs),
             statistics.median(float(r["wall_seconds"]) for r in runs), len(runs))
+
+
+def lightgrid(repeat=3, iterations=60000, out=print):
+    cores = os.cpu_count() or 1
+    for algorithm in experiment.algorithms():
+        sim_dir = experiment.build(algorithm, "2")
+        for channel in experiment.CHANNELS:
+            walls, events = [], []
+            for seed in range(1, repeat + 1):
+                r = simrun.batch(sim_dir, setting=experiment.setting_file("2"), iterations=iterations,
+                                 seed=seed, channel=channel, boot_spread=experiment.BOOT_SPREAD)
+                walls.append(float(r["wall_seconds"]))
+                events.append(int(r["events"]))
+            name = "lightgrid_%s_%s" % (algorithm, channel)
+            wall = statistics.median(walls)
+            out("%s_iterations: %d" % (name, iterations))
+            out("%s_events: %d" % (name, statistics.median(events)))
+            out("%s_wall_seconds: %.4f" % (name, wall))
+            out("%s_2000_runs_minutes_on_%d_cores: %.2f" % (name, cores, 2000 * wall / cores / 60))
+    out("figures: medians over %d seeds" % repeat)
 
 
 def run(seconds=3600, repeat=5, cases=(2, 100), scaling=(10, 30, 300, 1000), out=print):

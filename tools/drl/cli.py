@@ -6,7 +6,7 @@ import os
 import sys
 import tempfile
 
-from . import bench, dump, paths, simrun, topology
+from . import bench, dump, experiment, paths, room, runner, simrun, topology, watch
 
 RADIO_COUNTER = "tests/RadioCounter"
 REPORT = (os.path.join(paths.ROOT, "apps", "tests", "RadioCounter", "RadioCounter.h"), "radio_count_report")
@@ -107,8 +107,116 @@ def cmd_sim(args):
     print("(mote counters are the last report each mote wrote to its serial port, every 10 s)")
 
 
+def words(kind, name):
+    """A comma-separated list of values of one kind."""
+    def parse(text):
+        items = [t.strip() for t in text.split(",") if t.strip()]
+        if not items:
+            raise argparse.ArgumentTypeError("no %s given" % name)
+        return [kind(t) for t in items]
+    return parse
+
+
+def check_choices(values, known, what):
+    for v in values:
+        if v not in known:
+            fail("no %s '%s' (known: %s)" % (what, v, ", ".join(known)))
+
+
+def cmd_run(args):
+    check_choices(args.algorithm, experiment.algorithms(), "algorithm")
+    check_choices(args.environment, experiment.ENVIRONMENTS, "environment")
+    optimal = {}
+    for setting in args.setting:
+        try:
+            s = room.load_setting(experiment.setting_file(setting))
+        except room.SettingError as e:
+            fail(str(e))
+        best, joint = s.optimal_set()
+        optimal[setting] = joint
+    groups = []
+    for a in args.algorithm:
+        for setting in args.setting:
+            for env in args.environment:
+                for rho in (args.rho if env != "deterministic" else args.rho[:1]):
+                    groups.append([experiment.params(a, setting, env, rho, args.iterations, args.seed + k,
+                                                     args.channel) for k in range(args.runs)])
+    runs = [p for g in groups for p in g]
+    results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
+                             progress=sys.stderr.isatty() and not args.quiet)
+    summaries = []
+    for g in groups:
+        summary = experiment.summarize([results[experiment.run_name(p)] for p in g], optimal[g[0]["setting"]])
+        summary["result_files"] = [experiment.run_name(p) + ".json" for p in g]   # in the same directory
+        name = "summary-" + experiment.run_name(dict(g[0], seed=0))[:-len("-seed0")]
+        experiment.write_result(summary, os.path.join(args.out, name + ".json"))
+        summaries.append(summary)
+    if args.json:
+        json.dump(summaries[0] if len(summaries) == 1 else summaries, sys.stdout, indent=1)
+        print()
+        return
+    for i, summary in enumerate(summaries):
+        if i:
+            print()
+        print_summary(summary, args.out)
+
+
+def print_summary(s, out):
+    env = s["environment"] + (" (rho %g)" % s["rho"] if s["rho"] is not None else "")
+    seeds = s["seeds"]
+    print("%s on %s, %s environment, %s channel: %d run%s of %d iterations (seed%s %s)"
+          % (s["algorithm"].upper(), s["setting_name"], env, s["channel"], s["runs"],
+             "s" if s["runs"] > 1 else "", s["iterations"], "s" if len(seeds) > 1 else "",
+             "%d-%d" % (seeds[0], seeds[-1]) if len(seeds) > 1 else seeds[0]))
+    conv = s["converged_fraction"]
+    line = "converged: %d of %d runs (%.0f%%)" % (round(conv * s["runs"]), s["runs"], 100 * conv)
+    if s["median_convergence_iteration"] is not None:
+        line += ", median convergence at iteration %d (mean %.0f)" % (
+            s["median_convergence_iteration"], s["mean_convergence_iteration"])
+    print(line)
+    print("optimal joint actions: %s" % ", ".join(s["optimal_joint_actions"]))
+    finals = ", ".join("%s x%d" % kv for kv in s["greedy_joint_actions"].items())
+    print("final greedy joint actions: %s" % finals)
+    cells = s["cells"]
+    print("mean global reward: %.1f per iteration; cells lit once %.0f%%, over-lit %.0f%%, dark %.0f%%"
+          % (s["mean_global_reward"], 100 * cells["lit_once"], 100 * cells["overlit"], 100 * cells["dark"]))
+    print("messages per iteration: %.2f" % s["messages_per_iteration"])
+    parts = s["energy_joules_parts"]
+    print("energy of the motes over the run: %.1f J (CPU %.1f, radio %.1f, LEDs %.1f)"
+          % (s["energy_joules_total"], parts["cpu"], parts["radio"], parts["led"]))
+    curve = s["convergence_curve"]
+    marks = [c for c in curve if c[0] in (curve[len(curve) // 4 - 1][0], curve[len(curve) // 2 - 1][0],
+                                          curve[-1][0])]
+    print("runs converged by iteration: %s" % ", ".join("%d: %.0f%%" % (t, 100 * f) for t, f in marks))
+    files = [os.path.join(out, f) for f in s["result_files"]]
+    print("result files: %s" % (files[0] if len(files) == 1 else "%s ... (%d files)" % (files[0], len(files))))
+
+
+def cmd_watch(args):
+    check_choices([args.algorithm], experiment.algorithms(), "algorithm")
+    try:
+        setting = room.load_setting(experiment.setting_file(args.setting))
+    except room.SettingError as e:
+        fail(str(e))
+    at = sorted(set(args.at or watch.default_iterations(args.iterations)))
+    bad = [t for t in at if t >= args.iterations]
+    if bad:
+        fail("--at %d is not below --iterations %d" % (bad[0], args.iterations))
+    p = experiment.params(args.algorithm, args.setting, args.environment, args.rho, args.iterations,
+                          args.seed, args.channel)
+    result = experiment.run(p, snapshots=at)
+    if args.png:
+        watch.draw_png(setting, result, args.png)
+        print("wrote %s" % args.png)
+    else:
+        watch.draw_text(setting, result, sys.stdout)
+
+
 def cmd_bench(args):
-    bench.run(seconds=args.seconds, repeat=args.repeat)
+    if args.case in ("all", "lightgrid"):
+        bench.lightgrid()
+    if args.case in ("all", "radio-counter"):
+        bench.run(seconds=args.seconds, repeat=args.repeat)
 
 
 def cmd_dump(args):
@@ -177,7 +285,44 @@ def parser():
     s.add_argument("--json", action="store_true", help="print the summary as JSON")
     s.set_defaults(func=cmd_sim)
 
-    b = sub.add_parser("bench", help="simulator speed: events per second for 2 and 100 motes")
+    r = sub.add_parser("run", help="light-grid runs in the simulator: a result file per run and a summary")
+    r.add_argument("--algorithm", "-a", type=words(str, "algorithm"), default=["il"],
+                   help="learner(s), comma-separated: %s" % ", ".join(experiment.algorithms()))
+    r.add_argument("--setting", "-s", type=words(str, "setting"), default=["2"],
+                   help="setting number(s) 1-4 or setting file(s), comma-separated")
+    r.add_argument("--environment", "-e", type=words(str, "environment"), default=["deterministic"],
+                   help="deterministic, partial, full (comma-separated)")
+    r.add_argument("--rho", type=words(probability, "rho"), default=[0.2],
+                   help="stochasticity of T(rho) for the stochastic environments (comma-separated)")
+    r.add_argument("--iterations", "-n", type=positive(int), default=60000)
+    r.add_argument("--runs", type=positive(int), default=10, help="runs of each case, seeds SEED, SEED+1, ...")
+    r.add_argument("--seed", type=non_negative_int, default=1)
+    r.add_argument("--channel", choices=experiment.CHANNELS, default="ideal",
+                   help="ideal channel or the packet-level radio")
+    r.add_argument("--out", "-o", default=os.path.join(paths.ROOT, "results"),
+                   help="directory for result files (default: results/)")
+    r.add_argument("--jobs", "-j", type=positive(int), default=os.cpu_count() or 1,
+                   help="runs in parallel (default: one per CPU)")
+    r.add_argument("--force", action="store_true", help="rerun cases whose result file exists")
+    r.add_argument("--quiet", "-q", action="store_true", help="no progress display")
+    r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.set_defaults(func=cmd_run)
+
+    w = sub.add_parser("watch", help="one run drawn at chosen iterations (text, or a PNG)")
+    w.add_argument("--algorithm", "-a", default="il")
+    w.add_argument("--setting", "-s", default="2")
+    w.add_argument("--environment", "-e", choices=experiment.ENVIRONMENTS, default="deterministic")
+    w.add_argument("--rho", type=probability, default=0.2)
+    w.add_argument("--iterations", "-n", type=positive(int), default=60000)
+    w.add_argument("--seed", type=non_negative_int, default=1)
+    w.add_argument("--channel", choices=experiment.CHANNELS, default="ideal")
+    w.add_argument("--at", type=words(non_negative_int, "iteration"),
+                   help="iterations to draw, comma-separated (default: a few from first to last)")
+    w.add_argument("--png", help="draw into this PNG file instead of the terminal")
+    w.set_defaults(func=cmd_watch)
+
+    b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes")
+    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter"), default="all")
     b.add_argument("--seconds", type=positive(int), default=3600, help="simulated seconds per run")
     b.add_argument("--repeat", type=positive(int), default=5, help="runs per case (median shown)")
     b.set_defaults(func=cmd_bench)
@@ -198,5 +343,5 @@ def main(argv=None):
     args = parser().parse_args(argv)
     try:
         args.func(args)
-    except (simrun.RunError, dump.DumpError) as e:
+    except (simrun.RunError, dump.DumpError, experiment.ExperimentError, runner.RunnerError) as e:
         fail(str(e))

@@ -19,17 +19,23 @@ def app_dir(app):
     return d
 
 
-def build(app):
-    """`make sim` for apps/<app>; returns its build/sim directory."""
+def build(app, variables=None, build_dir="build"):
+    """`make sim` for apps/<app> with make variables (e.g. DRL=il); returns
+    <build_dir>/sim, build_dir being where the application's Makefile builds
+    with those variables."""
     d = app_dir(app)
-    done = subprocess.run(["make", "-s", "sim"], cwd=d, capture_output=True, text=True)
+    cmd = ["make", "-s", "sim"] + ["%s=%s" % kv for kv in sorted((variables or {}).items())]
+    done = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
     if done.returncode != 0:
-        raise RunError("make sim in %s failed:\n%s" % (d, done.stderr.strip()))
-    return os.path.join(d, "build", "sim")
+        raise RunError("%s in %s failed:\n%s" % (" ".join(cmd), d, done.stderr.strip()))
+    return os.path.join(d, build_dir, "sim")
 
 
 def batch(sim_dir, **options):
-    """Runs simapp with --key value options; returns its `name: value` results."""
+    """Runs simapp with --key value options; returns its `name: value` results
+    (lines that start with "mote " are listed under "per_mote", and the other
+    lines of a repeated kind, "room mote 1: ..." or "window 0: ...", under their
+    kind)."""
     cmd = [os.path.join(sim_dir, "simapp")]
     for key, value in options.items():
         if value is None or value is False:
@@ -45,7 +51,15 @@ def batch(sim_dir, **options):
         key, _, value = line.partition(": ")
         if key.startswith("mote "):
             motes.append(line)
+        elif key.split()[-1].isdigit():
+            results.setdefault(key.rsplit(" ", 1)[0], []).append((int(key.split()[-1]), value))
         else:
             results[key] = value
     results["per_mote"] = motes
     return results
+
+
+def pairs(value):
+    """"a 1 b 2.5" -> {"a": "1", "b": "2.5"}: the words of a repeated line."""
+    words = value.split()
+    return dict(zip(words[::2], words[1::2]))

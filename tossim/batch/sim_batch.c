@@ -3,10 +3,17 @@
  *   simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]
  *          [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]
  *          [--trace FILE] [--per-mote] [--scenario FILE]
+ *          [--setting FILE [--environment KIND] [--rho R] [--iterations N]
+ *           [--window N] [--snapshot I,J,...]]
  *
  * Without --topology every mote hears every other (gain 0 dBm). --scenario
  * reads the same options from a file, one `option value` a line. Results are
- * printed one per line as `name: value`. */
+ * printed one per line as `name: value`.
+ *
+ * --setting runs a light-grid experiment: the room (tossim/core/sim_room.h)
+ * plays the environment for motes 1..n of the setting, node 0 is the room's
+ * and is not booted, --motes defaults to n + 1, and the run ends when the
+ * room has evaluated --iterations iterations (or at --seconds, if sooner). */
 
 #include <errno.h>
 #include <math.h>
@@ -17,6 +24,7 @@
 #include "sim_core.h"
 #include "sim_energy.h"
 #include "sim_radio.h"
+#include "sim_room.h"
 #include "sim_serial.h"
 
 typedef struct {
@@ -30,6 +38,13 @@ typedef struct {
   const char *serial_dir;
   const char *trace;
   int per_mote;
+  const char *setting;
+  const char *environment;
+  double rho;
+  unsigned long iterations;
+  unsigned long window;
+  const char *snapshots;
+  int motes_given, seconds_given;
 } options_t;
 
 static void usage_error(const char *fmt, const char *arg)
@@ -53,12 +68,26 @@ static double parse_number(const char *opt, const char *v, double lo, double hi)
   return x;
 }
 
+static unsigned long parse_count(const char *opt, const char *v, double lo, double hi)
+{
+  double x = parse_number(opt, v, lo, hi);
+  if (x != floor(x)) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "%s needs a whole number, not '%%s'", opt);
+    usage_error(msg, v);
+  }
+  return (unsigned long)x;
+}
+
 static void help(void)
 {
   puts("usage: simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]\n"
        "              [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]\n"
        "              [--trace FILE] [--per-mote] [--scenario FILE]\n"
-       "Runs one scenario of this application in the simulator and prints `name: value` lines.");
+       "              [--setting FILE [--environment deterministic|partial|full] [--rho R]\n"
+       "               [--iterations N] [--window N] [--snapshot I,J,...]]\n"
+       "Runs one scenario of this application in the simulator and prints `name: value` lines.\n"
+       "With --setting, the simulator's room model plays a light-grid experiment.");
 }
 
 static char *dup_str(const char *s)
@@ -114,10 +143,24 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
     if (i + 1 >= argc || !argv[i + 1])
       usage_error("option '%s' needs a value", a);
     const char *v = argv[++i];
-    if (strcmp(a, "--motes") == 0)
-      o->motes = (long)parse_number(a, v, 1, sim_app_max_motes());
-    else if (strcmp(a, "--seconds") == 0)
-      o->seconds = parse_number(a, v, 0, 1e7);
+    if (strcmp(a, "--motes") == 0) {
+      o->motes = (long)parse_count(a, v, 1, sim_app_max_motes());
+      o->motes_given = 1;
+    } else if (strcmp(a, "--seconds") == 0) {
+      o->seconds = parse_number(a, v, 0, 9e8);
+      o->seconds_given = 1;
+    } else if (strcmp(a, "--setting") == 0)
+      o->setting = v;
+    else if (strcmp(a, "--environment") == 0)
+      o->environment = v;
+    else if (strcmp(a, "--rho") == 0)
+      o->rho = parse_number(a, v, 0, 1);
+    else if (strcmp(a, "--iterations") == 0)
+      o->iterations = parse_count(a, v, 1, 4e9);
+    else if (strcmp(a, "--window") == 0)
+      o->window = parse_count(a, v, 0, 4e9);
+    else if (strcmp(a, "--snapshot") == 0)
+      o->snapshots = v;
     else if (strcmp(a, "--seed") == 0)
       o->seed = (unsigned long long)parse_number(a, v, 0, 1.8e19);
     else if (strcmp(a, "--channel") == 0) {
@@ -141,6 +184,64 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
   }
 }
 
+static void joint_string(const uint8_t *levels, char *buf)
+{
+  lg_joint_string(sim_room_setting(), levels, buf);
+}
+
+/* The light-grid experiment's results, for scripts/lightgrid. */
+static void print_room(void)
+{
+  const lg_setting_t *s = sim_room_setting();
+  sim_room_stats_t st;
+  uint8_t levels[LG_MAX_MOTES];
+  char joint[LG_MAX_MOTES + 1];
+  sim_room_stats(&st);
+  double n = st.iterations ? (double)st.iterations : 1.0;
+  double cells = n * s->rows * s->cols;
+  lg_joint_levels(s, st.final_greedy, levels);
+  joint_string(levels, joint);
+  printf("setting: %s\n", s->name);
+  printf("environment: %s\n", lg_env_kind_name(sim_room_environment()));
+  printf("rho: %g\n", sim_room_rho());
+  printf("iterations: %u\n", st.iterations);
+  printf("converged_at: %lld\n", (long long)st.converged_at);
+  printf("final_greedy: %s\n", joint);
+  printf("greedy_optimal_fraction: %.6f\n", st.greedy_optimal / n);
+  printf("performed_optimal_fraction: %.6f\n", st.performed_optimal / n);
+  printf("mean_global_reward: %.6f\n", st.global_reward_sum / n);
+  printf("dark_fraction: %.6f\n", st.dark_cells / cells);
+  printf("lit_once_fraction: %.6f\n", st.lit_once_cells / cells);
+  printf("overlit_fraction: %.6f\n", st.overlit_cells / cells);
+  printf("lamp_energy: %lld\n", (long long)st.lamp_cost_sum);
+  printf("missing_acts: %u\n", st.missing_acts);
+  for (int k = 1; k <= s->motes; k++) {
+    sim_room_mote_t m;
+    sim_room_mote(k, &m);
+    printf("room mote %d: observations %u reward_sum %lld level %u state %u\n", k, m.observations,
+           (long long)m.reward_sum, m.level, m.state);
+  }
+  double mean, fraction;
+  for (uint32_t w = 0; sim_room_window(w, &mean, &fraction); w++)
+    printf("window %u: mean_global_reward %.6f greedy_optimal %.6f\n", w, mean, fraction);
+  uint32_t t;
+  uint8_t chosen[LG_MAX_MOTES], performed[LG_MAX_MOTES], greedy[LG_MAX_MOTES];
+  lg_outcome_t out;
+  for (uint32_t i = 0; sim_room_snapshot(i, &t, chosen, performed, greedy, &out); i++) {
+    char c[LG_MAX_MOTES + 1], p[LG_MAX_MOTES + 1], g[LG_MAX_MOTES + 1];
+    joint_string(chosen, c);
+    joint_string(performed, p);
+    joint_string(greedy, g);
+    printf("snapshot %u: chosen %s performed %s greedy %s global %d local", t, c, p, g, out.global);
+    for (int k = 0; k < s->motes; k++)
+      printf("%s%d", k ? "," : " ", out.local[k]);
+    printf(" state ");
+    for (int k = 0; k < s->motes; k++)
+      printf("%u", out.state[k]);
+    printf("\n");
+  }
+}
+
 static double wall_seconds(void)
 {
   struct timespec ts;
@@ -150,8 +251,25 @@ static double wall_seconds(void)
 
 int main(int argc, char **argv)
 {
-  options_t o = { .motes = 2, .seconds = 60, .seed = 1, .boot_spread = 1.0 };
+  options_t o = { .motes = 2, .seconds = 60, .seed = 1, .boot_spread = 1.0,
+                  .environment = "deterministic", .rho = 0.2, .iterations = 60000 };
   parse(&o, argc, argv, 0);
+  int room_motes = 0;
+  if (o.setting) {
+    lg_setting_t setting;
+    char err[512];
+    if (lg_setting_load(o.setting, &setting, err, sizeof err)) {
+      fprintf(stderr, "simapp: error: %s\n", err);
+      return 2;
+    }
+    room_motes = setting.motes;
+    if (!o.motes_given)
+      o.motes = room_motes + 1;
+    if (!o.seconds_given)
+      o.seconds = 9e8;     /* the room ends the run */
+  } else if (o.snapshots || o.window) {
+    usage_error("%s needs --setting", o.snapshots ? "--snapshot" : "--window");
+  }
 
   if (sim_init((int)o.motes)) {
     fprintf(stderr, "simapp: error: %s\n", sim_last_error());
@@ -159,6 +277,23 @@ int main(int argc, char **argv)
   }
   sim_seed(o.seed);
   sim_radio_set_ideal(o.ideal);
+  if (o.setting) {
+    if (sim_room_configure(o.setting, o.environment, o.rho, o.seed, (uint32_t)o.iterations,
+                           (uint32_t)o.window)) {
+      fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+      return 2;
+    }
+    for (const char *p = o.snapshots; p && *p;) {
+      char *end;
+      errno = 0;
+      unsigned long t = strtoul(p, &end, 10);
+      if (errno || end == p || (*end && *end != ',') || t >= o.iterations)
+        usage_error("--snapshot needs iteration numbers below --iterations separated by commas, not '%s'",
+                    o.snapshots);
+      sim_room_snapshot_at((uint32_t)t);
+      p = *end ? end + 1 : end;
+    }
+  }
   FILE *trace = NULL;
   if (o.trace) {
     trace = fopen(o.trace, "w");
@@ -185,9 +320,13 @@ int main(int argc, char **argv)
         if (sim_radio_connected(s, d))
           sim_radio_set_loss(s, d, o.loss);
 
-  /* Staggered, non-round boot times, as TOSSIM scripts use. */
-  for (int m = 0; m < o.motes; m++)
-    sim_mote_boot_at(m, (sim_time_t)(sim_random_unit() * o.boot_spread * SIM_TICKS_PER_SEC));
+  /* Staggered, non-round boot times, as TOSSIM scripts use. In a light-grid
+   * run node 0 is the room's and the motes of the setting are 1..n. */
+  for (int m = 0; m < o.motes; m++) {
+    sim_time_t when = (sim_time_t)(sim_random_unit() * o.boot_spread * SIM_TICKS_PER_SEC);
+    if (!o.setting || (m >= 1 && m <= room_motes))
+      sim_mote_boot_at(m, when);
+  }
 
   double start = wall_seconds();
   sim_run_until((sim_time_t)(o.seconds * SIM_TICKS_PER_SEC));
@@ -209,10 +348,14 @@ int main(int argc, char **argv)
     total.congestion_backoffs += s.congestion_backoffs;
     joules += e.total_j;
     if (o.per_mote)
-      printf("mote %d: tx %llu rx %llu collided %llu lost %llu missed %llu energy_j %.6f\n", m,
+      printf("mote %d: tx %llu rx %llu collided %llu lost %llu missed %llu tx_bytes %llu "
+             "energy_j %.6f cpu_j %.6f radio_j %.6f led_j %.6f "
+             "cpu_active_s %.6f cpu_sleep_s %.6f radio_tx_s %.6f radio_rx_s %.6f radio_off_s %.6f\n", m,
              (unsigned long long)s.tx_packets, (unsigned long long)s.rx_packets,
              (unsigned long long)s.rx_collided, (unsigned long long)s.rx_lost,
-             (unsigned long long)s.rx_missed, e.total_j);
+             (unsigned long long)s.rx_missed, (unsigned long long)s.tx_bytes, e.total_j, e.cpu_j,
+             e.radio_j, e.led_j, e.cpu_active_s, e.cpu_sleep_s, e.radio_tx_s, e.radio_rx_s,
+             e.radio_off_s);
     if (o.serial_dir) {
       char path[4096];
       size_t len;
@@ -244,5 +387,7 @@ int main(int argc, char **argv)
   printf("rx_missed: %llu\n", (unsigned long long)total.rx_missed);
   printf("congestion_backoffs: %llu\n", (unsigned long long)total.congestion_backoffs);
   printf("energy_joules_total: %.6f\n", joules);
+  if (o.setting)
+    print_room();
   return 0;
 }

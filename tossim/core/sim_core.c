@@ -40,6 +40,7 @@ static lane_t lanes[] = { { 0, NULL, NULL }, { SIM_TASK_LATENCY, NULL, NULL } };
 static uint64_t next_seq;
 static sim_time_t now;
 static uint64_t events_run;
+static int stop_requested;
 static uint64_t trace_hash;
 static FILE *trace_file;
 static uint64_t rng_state;
@@ -139,6 +140,7 @@ void sim_reset(void)
     lanes[i].head = lanes[i].tail = NULL;
   next_seq = 0;
   now = 0;
+  stop_requested = 0;
   events_run = 0;
   trace_hash = FNV_OFFSET;
   for (int i = 0; i < max_motes; i++) {
@@ -357,12 +359,16 @@ uint64_t sim_run_until(sim_time_t until)
 {
   uint64_t before = events_run;
   sim_event_t *e;
-  while ((e = take_next(until)) != NULL)
+  while (!stop_requested && (e = take_next(until)) != NULL)
     run_event(e);
-  if (now < until)
+  if (stop_requested)
+    stop_requested = 0;   /* time stays where the model asked to stop */
+  else if (now < until)
     now = until;
   return events_run - before;
 }
+
+void sim_request_stop(void) { stop_requested = 1; }
 
 uint64_t sim_events_run(void) { return events_run; }
 uint64_t sim_trace_hash(void) { return trace_hash; }

@@ -31,6 +31,7 @@ enum {
   SIM_EV_UART_TX,
   SIM_EV_UART_RX,
   SIM_EV_APP,
+  SIM_EV_ROOM,
 };
 
 typedef struct sim_event {
@@ -70,6 +71,9 @@ static inline int sim_event_queued(const sim_event_t *e) { return e->queued_in !
 int sim_run_next_event(void);
 /* Runs every event up to and including `until`; returns how many ran. */
 uint64_t sim_run_until(sim_time_t until);
+/* Ends the current sim_run_until after the running event, leaving simulated
+ * time there: for a model that knows when the experiment is over. */
+void sim_request_stop(void);
 uint64_t sim_events_run(void);
 uint64_t sim_trace_hash(void);
 void sim_trace_to(FILE *f);

@@ -1,0 +1,42 @@
+# The light-grid application, with the learner and the setting chosen at build
+# time:
+#   make sim DRL=il SETTING=2          build/il-setting2/sim/simapp
+#   make mica2 DRL=dvf SETTING=3       build/dvf-setting3/mica2/main.exe
+# DRL names a directory of lib/drl/ (il, ...); SETTING is a number (a file of
+# lib/lightgrid/settings/) or the path of a setting file. The setting's
+# constants are generated into the build directory by lightgrid-gen.
+COMPONENT=LightGridAppC
+
+LIGHTGRID_ROOT := $(abspath ../..)
+DRL ?= il
+SETTING ?= 2
+DRL_DIR := $(LIGHTGRID_ROOT)/lib/drl/$(DRL)
+ifeq ($(wildcard $(DRL_DIR)/LearnerC.nc),)
+$(error DRL=$(DRL) is not a learner: known are $(notdir $(patsubst %/LearnerC.nc,%,$(wildcard $(LIGHTGRID_ROOT)/lib/drl/*/LearnerC.nc))))
+endif
+ifneq ($(shell echo '$(SETTING)' | grep -Ex '[0-9]+'),)
+SETTING_FILE := $(LIGHTGRID_ROOT)/lib/lightgrid/settings/setting$(SETTING).conf
+else
+SETTING_FILE := $(abspath $(SETTING))
+endif
+ifeq ($(wildcard $(SETTING_FILE)),)
+$(error SETTING=$(SETTING): there is no setting file $(SETTING_FILE))
+endif
+
+BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))
+GEN_DIR := $(BUILDDIR)/gen
+LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/lightgrid/build/lightgrid-gen
+PREBUILD := $(GEN_DIR)/LightGridSetting.h
+override CFLAGS += -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
+
+include ../../support/make/Makerules
+
+.PHONY: $(LIGHTGRID_GEN)
+$(LIGHTGRID_GEN):
+	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/lib/lightgrid
+
+# Replaced only when its text changes, so an unchanged setting rebuilds nothing.
+$(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)
+	@mkdir -p $(GEN_DIR)
+	@$(LIGHTGRID_GEN) $(SETTING_FILE) -o $@.tmp
+	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@

@@ -1,0 +1,48 @@
+#include "Drl.h"
+#include "Exploration.h"
+#include "Schedule.h"
+
+/* Boltzmann exploration, exp by the lookup table in flash. The temperature
+ * decays every iteration; its inverse (one 32-bit division) is recomputed
+ * every RECOMPUTE iterations only. */
+generic module BoltzmannP(int8_t VALUE_FRAC) @safe() {
+  provides interface Init;
+  provides interface ActionSelection;
+  uses interface Random;
+}
+implementation {
+  enum { RECOMPUTE = 16 };
+  drl_decay_t decay;
+  drl_boltzmann_t policy;
+  uint8_t sinceRecompute;
+
+  /* Reward units to the values' units, before the schedule, so the
+   * temperature moves smoothly to its floor instead of in whole reward units. */
+  uint32_t fixedUnits(uint32_t t) {
+    return VALUE_FRAC >= 0 ? t << VALUE_FRAC : t >> -VALUE_FRAC;
+  }
+
+  void setTemperature() {
+    uint32_t t = drl_decay_value(&decay, fixedUnits(DRL_TEMPERATURE_START), fixedUnits(DRL_TEMPERATURE_FLOOR));
+    drl_boltzmann_set_temperature(&policy, t > 0 ? t : 1);
+  }
+
+  command error_t Init.init() {
+    drl_decay_init32(&decay, DRL_TEMPERATURE_DECAY32);
+    sinceRecompute = 0;
+    setTemperature();
+    return SUCCESS;
+  }
+
+  command uint8_t ActionSelection.select(const int16_t* values, uint8_t n) {
+    return drl_boltzmann_pick(&policy, values, n, call Random.rand16());
+  }
+
+  command void ActionSelection.step() {
+    drl_decay_step(&decay);
+    if (++sinceRecompute == RECOMPUTE) {
+      sinceRecompute = 0;
+      setTemperature();
+    }
+  }
+}

@@ -1,0 +1,96 @@
+#ifndef DRL_H
+#define DRL_H
+
+/* What every learner of lib/drl shares: the problem it is built for
+ * (DrlProblem.h, provided by the application), its own constants
+ * (LearnerConfig.h, in the learner's directory, found through the include
+ * path that DRL=<name> selects) and the defaults of the learning parameters,
+ * each one overridable at build time (make sim DRL=il CFLAGS=-DDRL_ALPHA_SHIFT=4). */
+
+#include "FixedPoint.h"
+#include "DrlProblem.h"
+
+/* Discount factor, Q0.16: 0.5. The light grid's rewards do not depend on the
+ * state, so a long horizon adds nothing but a large common value that every
+ * rarely visited state must first catch up with (measured: with 0.9 a mote
+ * alone in the room takes up to 8,000 iterations to settle, with 0.5 under
+ * 500). */
+#ifndef DRL_GAMMA16
+#define DRL_GAMMA16 32768U
+#endif
+/* Learning rate 2^-DRL_ALPHA_SHIFT. */
+#ifndef DRL_ALPHA_SHIFT
+#define DRL_ALPHA_SHIFT 3
+#endif
+
+/* Macros, not an enum: ExplorationC tests them with #if. */
+#define DRL_EPSILON_GREEDY 1
+#define DRL_BOLTZMANN 2
+#ifndef DRL_EXPLORATION
+#define DRL_EXPLORATION DRL_EPSILON_GREEDY
+#endif
+/* epsilon(t) = floor + (start - floor) * decay^t: epsilons Q0.16, the
+ * per-iteration decay Q0.32 (Schedule.h says why). Defaults: from 0.3 down to
+ * 0.01 with a time constant of 10,000 iterations, e^-1e-4 per iteration. */
+#ifndef DRL_EPSILON_START16
+#define DRL_EPSILON_START16 19661U
+#endif
+#ifndef DRL_EPSILON_FLOOR16
+#define DRL_EPSILON_FLOOR16 655U
+#endif
+#ifndef DRL_EPSILON_DECAY32
+#define DRL_EPSILON_DECAY32 4294537821UL
+#endif
+/* Boltzmann: T(t) = floor + (start - floor) * decay^t in reward units. */
+#ifndef DRL_TEMPERATURE_START
+#define DRL_TEMPERATURE_START 500UL
+#endif
+#ifndef DRL_TEMPERATURE_FLOOR
+#define DRL_TEMPERATURE_FLOOR 1UL
+#endif
+#ifndef DRL_TEMPERATURE_DECAY32
+#define DRL_TEMPERATURE_DECAY32 4294537821UL
+#endif
+
+/* The value bound of section 1.1 of the algorithms reference: rewards within
+ * +-rmax give values within rmax / (1 - gamma). */
+#define DRL_VALUE_BOUND(rmax) \
+  ((int32_t)(((int64_t)(rmax) * 65536 + (65535 - DRL_GAMMA16)) / (65536 - DRL_GAMMA16)))
+#define DRL_ABS(x) ((x) < 0 ? -(x) : (x))
+#define DRL_ABS_MAX(a, b) (DRL_ABS(a) > DRL_ABS(b) ? DRL_ABS(a) : DRL_ABS(b))
+/* The most fractional bits F (from -8 to 14) that keep values within
+ * +-bound inside int16: bound * 2^F <= 32767. */
+#define DRL_FRAC_FOR(bound) \
+  ((bound) <= 1L ? 14 : (bound) <= 3L ? 13 : (bound) <= 7L ? 12 : (bound) <= 15L ? 11 : \
+   (bound) <= 31L ? 10 : (bound) <= 63L ? 9 : (bound) <= 127L ? 8 : (bound) <= 255L ? 7 : \
+   (bound) <= 511L ? 6 : (bound) <= 1023L ? 5 : (bound) <= 2047L ? 4 : (bound) <= 4095L ? 3 : \
+   (bound) <= 8191L ? 2 : (bound) <= 16383L ? 1 : (bound) <= 32767L ? 0 : \
+   (bound) <= 65535L ? -1 : (bound) <= 131071L ? -2 : (bound) <= 262143L ? -3 : \
+   (bound) <= 524287L ? -4 : (bound) <= 1048575L ? -5 : (bound) <= 2097151L ? -6 : \
+   (bound) <= 4194303L ? -7 : -8)
+
+/* The learning rate of a (state, action) pair visited for the n-th time:
+ * 2^-floor(log2 n), so 1, 1/2, 1/2, 1/4 ..., never below 2^-DRL_ALPHA_SHIFT
+ * (a constant floor keeps tracking the other motes, which keep changing).
+ * The first visit takes the target whole: states visited only now and then,
+ * as the dark state under a lamp that is nearly always on, are learnt in a
+ * few visits instead of a few dozen. Counts the visit; saturates at 255. */
+static inline uint8_t drl_visit_shift(uint8_t *visits)
+{
+  uint8_t n, k = 0;
+  if (*visits < 255)
+    (*visits)++;
+  for (n = *visits; n > 1 && k < DRL_ALPHA_SHIFT; n >>= 1)
+    k++;
+  return k;
+}
+
+/* A learner's own messages, by kind (lib/drl/Traffic.nc). */
+typedef struct {
+  uint32_t sent, received, missed;
+  uint32_t bytesSent, bytesReceived;
+} drl_traffic_t;
+
+#include "LearnerConfig.h"
+
+#endif

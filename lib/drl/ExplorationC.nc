@@ -1,0 +1,18 @@
+#include "Drl.h"
+
+/* The exploration policy of this build (DRL_EXPLORATION), for values with
+ * VALUE_FRAC fractional bits. */
+generic configuration ExplorationC(int8_t VALUE_FRAC) {
+  provides interface ActionSelection;
+}
+implementation {
+  components RandomC, MainC;
+#if DRL_EXPLORATION == DRL_BOLTZMANN
+  components new BoltzmannP(VALUE_FRAC) as Policy;
+#else
+  components new EpsilonGreedyP() as Policy;
+#endif
+  ActionSelection = Policy;
+  Policy.Random -> RandomC;
+  MainC.SoftwareInit -> Policy;
+}

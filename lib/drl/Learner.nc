@@ -1,0 +1,15 @@
+/* What every learner gives the application. One iteration is
+ *   a = choose(s); [the room acts and answers]; learn(s', r) ... learnt()
+ * choose() explores as the algorithm says; greedy() is the action the learner
+ * would take without exploring (for the convergence metric and the serial
+ * counters). learn() is split-phase because most learners exchange messages
+ * with their neighbours before they can update. */
+interface Learner {
+  command uint8_t choose(uint8_t state);
+  command uint8_t greedy(uint8_t state);
+
+  /* The room's answer for the action last chosen: the next state and the
+   * local reward in the setting's integer units. */
+  command error_t learn(uint8_t nextState, int32_t reward);
+  event void learnt(error_t result);
+}

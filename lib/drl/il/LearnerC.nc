@@ -1,0 +1,8 @@
+/* DRL=il: the learner this build uses. */
+configuration LearnerC {
+  provides interface Learner;
+}
+implementation {
+  components ILC;
+  Learner = ILC;
+}

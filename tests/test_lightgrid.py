@@ -1,0 +1,182 @@
+"""The light-grid application end to end in the simulator: IL learning, the
+counters the motes report over serial against the simulator's own tallies,
+reproducibility, and the `lightgrid run` / `watch` command line."""
+
+import json
+import os
+import re
+
+import pytest
+
+from conftest import ROOT, run
+from drl import experiment, room
+
+LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
+SETTING2 = os.path.join(ROOT, "lib", "lightgrid", "settings", "setting2.conf")
+
+
+def one_mote_setting(tmp_path, cost2):
+    """Setting 2's weights with a single mote in the middle of the room."""
+    text = open(SETTING2).read()
+    text = re.sub(r"(?m)^motes = .*$", "motes = 1", text)
+    text = re.sub(r"(?m)^mote\.[2-9] = .*\n", "", text)
+    text = re.sub(r"(?m)^mote\.1 = .*$", "mote.1 = 5 5", text)
+    text = re.sub(r"(?m)^cost\.2 = .*$", "cost.2 = %d" % cost2, text)
+    text = re.sub(r"(?m)^stochastic_motes = .*$", "stochastic_motes = 1", text)
+    path = tmp_path / ("one-mote-%d.conf" % cost2)
+    path.write_text(text)
+    return str(path)
+
+
+@pytest.mark.parametrize("cost2", [915, 1000])
+def test_il_alone_in_the_room_learns_the_best_level(tmp_path, cost2):
+    path = one_mote_setting(tmp_path, cost2)
+    s = room.load_setting(path)
+    rewards = [s.evaluate([a]).global_reward for a in range(3)]
+    best = max(range(3), key=lambda a: rewards[a])
+    assert sorted(rewards)[-1] > sorted(rewards)[-2]     # one best level (585 vs 510, or 510 vs 500)
+    # Measured over 40 seeds: settled by iteration 651 (cost 915) and 3,495 (cost
+    # 1000, a 10-unit margin); the dark state is only seen when the mote explores
+    # level 0, and it takes most of the time.
+    for seed in range(1, 11):
+        r = experiment.run(experiment.params("il", path, iterations=5000, seed=seed))
+        assert r["final_greedy_joint_action"] == str(best), (seed, rewards)
+        assert r["converged"] and r["convergence_iteration"] < 4500, (seed, r["convergence_iteration"])
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return experiment.run(experiment.params("il", "2", iterations=2500, seed=3))
+
+
+def test_serial_counters_equal_the_simulators_tallies(short_run):
+    r = short_run
+    assert r["corrupt_serial_frames"] == 0
+    assert r["iterations_run"] == 2500
+    assert len(r["motes"]) == 5
+    for m in r["motes"]:
+        final = m["final_report"]
+        assert m["reports"] == 3                       # at 1000, 2000 and the last iteration
+        assert final["flags"] & 2                      # LIGHTGRID_FINAL
+        assert final["iteration"] == m["room"]["observations"] == 2500
+        assert final["reward_total"] == m["room"]["reward_sum"]
+        assert final["state"] == m["room"]["state"]
+        assert final["overruns"] == 0
+        # The radio is switched off before the final report, so its time is the whole run's.
+        assert abs(final["radio_rx_ms"] - 1000 * m["seconds"]["radio_rx"]) <= 1
+        assert abs(final["radio_tx_ms"] - 1000 * m["seconds"]["radio_tx"]) <= 1
+        # The CPU goes on working after it wrote the report: sending the report
+        # itself, a few dozen events of 500 cycles (68 us) each.
+        assert 0 <= 1000 * m["seconds"]["cpu_active"] - final["cpu_ms"] < 6
+        sent = sum(t["sent"] for t in m["traffic"])
+        received = sum(t["received"] for t in m["traffic"])
+        assert sent == m["radio"]["tx_packets"]
+        assert received == m["radio"]["rx_packets"]
+    assert r["messages"]["sent"] == 0                  # IL does not talk
+
+
+def test_room_metrics_are_consistent(short_run):
+    r = short_run
+    cells = r["cells"]
+    assert cells["dark"] + cells["lit_once"] + cells["overlit"] == pytest.approx(1.0, abs=1e-5)
+    total_local = sum(m["room"]["reward_sum"] for m in r["motes"])
+    assert total_local == pytest.approx(r["mean_global_reward"] * 2500, abs=1)   # local rewards add up to R
+    windows = r["windows"]
+    assert [w["start"] for w in windows] == [0, 1000, 2000]
+    greedy = sum(w["greedy_optimal"] * n for w, n in zip(windows, (1000, 1000, 500))) / 2500
+    assert greedy == pytest.approx(r["greedy_optimal_fraction"], abs=1e-5)
+    e = r["energy_joules"]
+    assert e["total"] == pytest.approx(e["cpu"] + e["radio"] + e["led"], rel=1e-6)
+
+
+def test_same_run_twice_gives_identical_result_files(tmp_path):
+    args = ["run", "--runs", "2", "--iterations", "3000", "--seed", "11", "--quiet"]
+    for out in ("a", "b"):
+        done = run([LIGHTGRID] + args + ["--out", str(tmp_path / out)])
+        assert done.returncode == 0, done.stderr
+    names = sorted(os.listdir(tmp_path / "a"))
+    assert names == sorted(os.listdir(tmp_path / "b")) and len(names) == 3   # two runs and the summary
+    for n in names:
+        assert (tmp_path / "a" / n).read_bytes() == (tmp_path / "b" / n).read_bytes(), n
+
+
+def test_another_seed_gives_another_run(tmp_path):
+    a = experiment.run(experiment.params("il", "2", iterations=1500, seed=1))
+    b = experiment.run(experiment.params("il", "2", iterations=1500, seed=2))
+    assert a["trace_hash"] != b["trace_hash"] or a["motes"] != b["motes"]
+
+
+def test_run_json_summary(tmp_path):
+    done = run([LIGHTGRID, "run", "--runs", "3", "--iterations", "4000", "--json", "--quiet",
+                "--environment", "full", "--rho", "0.1", "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    s = json.loads(done.stdout)
+    for key in ("algorithm", "setting", "environment", "runs", "iterations", "converged_fraction",
+                "median_convergence_iteration", "messages_per_iteration", "energy_joules_total",
+                "mean_global_reward", "optimal_joint_actions", "greedy_joint_actions"):
+        assert key in s, key
+    assert (s["algorithm"], s["setting"], s["environment"], s["runs"], s["iterations"]) == \
+        ("il", "2", "full", 3, 4000)
+    assert s["rho"] == 0.1
+    assert s["optimal_joint_actions"] == ["02222", "11122"]
+    assert sum(s["greedy_joint_actions"].values()) == 3
+    assert s["energy_joules_total"] > 0 and s["messages_per_iteration"] == 0
+    files = [os.path.join(str(tmp_path), f) for f in s["result_files"]]
+    assert len(files) == 3 and all(os.path.isfile(f) for f in files)
+    first = json.load(open(files[0]))
+    assert first["environment"] == "full" and first["rho"] == 0.1 and first["seed"] == 1
+
+
+def test_run_resumes_from_existing_result_files(tmp_path):
+    args = [LIGHTGRID, "run", "--runs", "2", "--iterations", "1000", "--quiet", "--out", str(tmp_path)]
+    assert run(args).returncode == 0
+    path = tmp_path / "il-setting2-deterministic-ideal-seed1.json"
+    stamp = os.stat(path).st_mtime_ns
+    assert run(args + ["--runs", "3"]).returncode == 0
+    assert os.stat(path).st_mtime_ns == stamp          # not run again
+    assert (tmp_path / "il-setting2-deterministic-ideal-seed3.json").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--setting", "9"], "no setting '9'"),
+    (["--algorithm", "nope"], "no algorithm 'nope'"),
+    (["--environment", "windy"], "no environment 'windy'"),
+    (["--rho", "1.5"], "outside [0, 1]"),
+    (["--iterations", "0"], "must be positive"),
+    (["--runs", "x"], "'x' is not a int"),
+])
+def test_run_rejects_bad_flags(tmp_path, args, message):
+    done = run([LIGHTGRID, "run", "--out", str(tmp_path)] + args)
+    assert done.returncode == 2
+    assert message in done.stderr and done.stderr.count("\n") == 1, done.stderr
+    assert not os.listdir(tmp_path)
+
+
+def test_run_rejects_a_broken_setting_file_with_the_loaders_message(tmp_path):
+    bad = tmp_path / "bad.conf"
+    bad.write_text(open(SETTING2).read().replace("reward.overlit = 60", "reward.overlit = 6x"))
+    done = run([LIGHTGRID, "run", "--setting", str(bad), "--out", str(tmp_path / "out")])
+    assert done.returncode == 2
+    assert "bad.conf" in done.stderr and "reward.overlit" in done.stderr and "6x" in done.stderr
+
+
+def test_watch_draws_the_room_as_text():
+    done = run([LIGHTGRID, "watch", "--iterations", "2000", "--at", "0,1999"])
+    assert done.returncode == 0, done.stderr
+    out = done.stdout
+    assert "iteration 0:" in out and "iteration 1999:" in out
+    grid = [line for line in out.splitlines() if re.match(r"^  [.o#0-9](?: [.o#0-9]){9}", line)]
+    assert len(grid) == 20                             # two 10 x 10 rooms
+    assert all(sum(line[:21].count(str(k)) for k in range(1, 6)) <= 2 for line in grid)
+
+
+def test_watch_png(tmp_path):
+    png = tmp_path / "watch.png"
+    done = run([LIGHTGRID, "watch", "--iterations", "500", "--at", "0,499", "--png", str(png)])
+    assert done.returncode == 0, done.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_watch_rejects_an_iteration_past_the_end():
+    done = run([LIGHTGRID, "watch", "--iterations", "100", "--at", "100"])
+    assert done.returncode == 2 and "not below --iterations" in done.stderr

@@ -1,0 +1,269 @@
+"""Light-grid experiments in the simulator: one run is (algorithm, setting,
+environment, rho, iterations, seed, channel); its result is a JSON file, and
+a set of runs has a summary.
+
+A run builds apps/LightGrid with DRL=<algorithm> SETTING=<setting>, lets the
+simulator's room play the environment (tossim/core/sim_room.h), and reads
+each mote's counters back from what it wrote to its serial port, decoded
+through nescc-mig from apps/LightGrid/LightGrid.h. Result files hold no wall
+times, so the same run gives the same file, byte for byte."""
+
+import json
+import os
+import statistics
+import tempfile
+
+from . import dump, messages, paths, room, simrun
+
+APP = "LightGrid"
+APP_DIR = os.path.join(paths.ROOT, "apps", APP)
+HEADER = os.path.join(APP_DIR, "LightGrid.h")
+SETTINGS_DIR = room.SETTINGS_DIR
+ENVIRONMENTS = ("deterministic", "partial", "full")
+CHANNELS = ("ideal", "radio")
+WINDOW = 1000          # iterations per point of the reward and convergence curves
+BOOT_SPREAD = 0.05     # seconds: the motes start within one iteration of each other
+
+
+class ExperimentError(RuntimeError):
+    pass
+
+
+def algorithms():
+    base = os.path.join(paths.ROOT, "lib", "drl")
+    return sorted(d for d in os.listdir(base) if os.path.isfile(os.path.join(base, d, "LearnerC.nc")))
+
+
+def setting_file(setting):
+    """A setting number (1-4) or the path of a setting file."""
+    text = str(setting)
+    path = os.path.abspath(room.setting_path(text))
+    if not os.path.isfile(path):
+        known = sorted(f[len("setting"):-len(".conf")] for f in os.listdir(SETTINGS_DIR)
+                       if f.startswith("setting") and f.endswith(".conf"))
+        raise ExperimentError("no setting '%s' (give a number, one of %s, or a setting file)"
+                              % (text, ", ".join(known)))
+    return path
+
+
+def setting_label(setting):
+    text = str(setting)
+    return "setting%s" % text if text.isdigit() else os.path.splitext(os.path.basename(text))[0]
+
+
+_builds = {}
+
+
+def build(algorithm, setting):
+    """The simulator build of LightGrid for this learner and setting (built once per process)."""
+    if algorithm not in algorithms():
+        raise ExperimentError("no algorithm '%s' (known: %s)" % (algorithm, ", ".join(algorithms())))
+    path = setting_file(setting)
+    key = (algorithm, path)
+    if key not in _builds:
+        label = os.path.splitext(os.path.basename(path))[0]
+        _builds[key] = simrun.build(APP, {"DRL": algorithm, "SETTING": path},
+                                    build_dir=os.path.join("build", "%s-%s" % (algorithm, label)))
+    return _builds[key]
+
+
+def message_classes():
+    return (messages.load(HEADER, "lightgrid_status", [APP_DIR]),
+            messages.load(HEADER, "lightgrid_traffic", [APP_DIR]))
+
+
+def serial_reports(data, status_cls, traffic_cls):
+    """Status and traffic records of one mote's serial stream; the corrupt
+    frames counted (a simulated stream should have none)."""
+    records, stats = dump.decode_stream(data, status_cls)
+    status, traffic = [], []
+    for r in records:
+        if r["am_type"] == status_cls.get_amType():
+            status.append(r)
+        elif r["am_type"] == traffic_cls.get_amType():
+            r.update(messages.decode(traffic_cls, bytes.fromhex(r.pop("payload"))))
+            traffic.append(r)
+    return status, traffic, dump.corrupt_count(stats)
+
+
+def run_name(p):
+    rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
+    return "%s-%s-%s%s-%s-seed%d" % (p["algorithm"], setting_label(p["setting"]), p["environment"],
+                                    rho, p["channel"], p["seed"])
+
+
+def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
+           channel="ideal"):
+    if environment not in ENVIRONMENTS:
+        raise ExperimentError("environment '%s' is not one of %s" % (environment, ", ".join(ENVIRONMENTS)))
+    if channel not in CHANNELS:
+        raise ExperimentError("channel '%s' is not one of %s" % (channel, ", ".join(CHANNELS)))
+    return {"algorithm": algorithm, "setting": str(setting), "environment": environment,
+            "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel}
+
+
+def run(p, snapshots=()):
+    """One run: its result as a dict (what a result file holds)."""
+    sim_dir = build(p["algorithm"], p["setting"])
+    status_cls, traffic_cls = message_classes()
+    with tempfile.TemporaryDirectory() as tmp:
+        res = simrun.batch(sim_dir, setting=setting_file(p["setting"]), environment=p["environment"],
+                           rho=p["rho"], iterations=p["iterations"], seed=p["seed"],
+                           channel=p["channel"], boot_spread=BOOT_SPREAD, window=WINDOW,
+                           serial_dir=tmp, per_mote=True,
+                           snapshot=",".join(str(t) for t in snapshots) or None)
+        motes = len(res.get("room mote", []))
+        streams = {}
+        for m in range(1, motes + 1):
+            with open(os.path.join(tmp, "mote-%d.bin" % m), "rb") as f:
+                streams[m] = f.read()
+    return result_of(p, res, streams, status_cls, traffic_cls)
+
+
+def result_of(p, res, streams, status_cls, traffic_cls):
+    setting_name = res["setting"]
+    sim = {}
+    for line in res["per_mote"]:
+        head, rest = line.split(": ", 1)
+        sim[int(head.split()[1])] = simrun.pairs(rest)
+    room = dict(res.get("room mote", []))
+    per_mote, corrupt = [], 0
+    energy = {"total": 0.0, "cpu": 0.0, "radio": 0.0, "led": 0.0}
+    kinds = {}
+    for m in sorted(room):
+        status, traffic, bad = serial_reports(streams[m], status_cls, traffic_cls)
+        corrupt += bad
+        s, r = sim[m], simrun.pairs(room[m])
+        final = status[-1] if status else None
+        for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
+            energy[part] += float(s[key])
+        last_traffic = {}
+        for t in traffic:
+            last_traffic[t["kind"]] = t
+        for kind, t in last_traffic.items():
+            k = kinds.setdefault(kind, {"kind": kind, "sent": 0, "received": 0, "missed": 0,
+                                        "bytes_sent": 0, "bytes_received": 0})
+            for field in ("sent", "received", "missed", "bytes_sent", "bytes_received"):
+                k[field] += t[field]
+        per_mote.append({
+            "mote": m,
+            "energy_joules": {"total": float(s["energy_j"]), "cpu": float(s["cpu_j"]),
+                              "radio": float(s["radio_j"]), "led": float(s["led_j"])},
+            "seconds": {"cpu_active": float(s["cpu_active_s"]), "cpu_sleep": float(s["cpu_sleep_s"]),
+                        "radio_tx": float(s["radio_tx_s"]), "radio_rx": float(s["radio_rx_s"]),
+                        "radio_off": float(s["radio_off_s"])},
+            "radio": {"tx_packets": int(s["tx"]), "tx_bytes": int(s["tx_bytes"]), "rx_packets": int(s["rx"]),
+                      "rx_collided": int(s["collided"]), "rx_lost": int(s["lost"]),
+                      "rx_missed": int(s["missed"])},
+            "room": {"observations": int(r["observations"]), "reward_sum": int(r["reward_sum"]),
+                     "level": int(r["level"]), "state": int(r["state"])},
+            "reports": len(status),
+            "final_report": {k: final[k] for k in fields_of(status_cls)} if final else None,
+            "traffic": [dict((f, t[f]) for f in fields_of(traffic_cls)) for _, t in sorted(last_traffic.items())],
+        })
+    iterations = int(res["iterations"])
+    tx = sum(m["radio"]["tx_packets"] for m in per_mote)
+    converged_at = int(res["converged_at"])
+    out = dict(p)
+    out.update({
+        "setting_name": setting_name,
+        "iterations_run": iterations,
+        "converged": converged_at >= 0,
+        "convergence_iteration": converged_at if converged_at >= 0 else None,
+        "final_greedy_joint_action": res["final_greedy"],
+        "greedy_optimal_fraction": float(res["greedy_optimal_fraction"]),
+        "performed_optimal_fraction": float(res["performed_optimal_fraction"]),
+        "mean_global_reward": float(res["mean_global_reward"]),
+        "cells": {"dark": float(res["dark_fraction"]), "lit_once": float(res["lit_once_fraction"]),
+                  "overlit": float(res["overlit_fraction"])},
+        "lamp_energy": int(res["lamp_energy"]),
+        "missing_acts": int(res["missing_acts"]),
+        "messages": {"sent": tx, "per_iteration": tx / iterations if iterations else 0.0,
+                     "by_kind": [kinds[k] for k in sorted(kinds)]},
+        "energy_joules": energy,
+        "sim_seconds": float(res["sim_seconds"]),
+        "events": int(res["events"]),
+        "trace_hash": res["trace_hash"],
+        "corrupt_serial_frames": corrupt,
+        "windows": [dict(simrun.pairs(v), start=w * WINDOW) for w, v in res.get("window", [])],
+        "snapshots": [snapshot(t, v) for t, v in res.get("snapshot", [])],
+        "motes": per_mote,
+    })
+    for w in out["windows"]:
+        w["mean_global_reward"] = float(w["mean_global_reward"])
+        w["greedy_optimal"] = float(w["greedy_optimal"])
+    return out
+
+
+def fields_of(cls):
+    return messages.fields(cls)
+
+
+def snapshot(t, value):
+    v = simrun.pairs(value)
+    return {"iteration": t, "chosen": v["chosen"], "performed": v["performed"], "greedy": v["greedy"],
+            "global_reward": int(v["global"]), "local_rewards": [int(x) for x in v["local"].split(",")],
+            "states": v["state"]}
+
+
+def write_result(result, path):
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(result, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def read_result(path, p):
+    """A finished run's result if the file is there and is for these parameters."""
+    try:
+        with open(path) as f:
+            r = json.load(f)
+    except (OSError, ValueError):
+        return None
+    return r if all(r.get(k) == v for k, v in p.items()) else None
+
+
+def summarize(results, optimal):
+    """The summary of runs sharing algorithm, setting, environment and rho."""
+    first = results[0]
+    conv = [r["convergence_iteration"] for r in results if r["converged"]]
+    finals = {}
+    for r in results:
+        finals[r["final_greedy_joint_action"]] = finals.get(r["final_greedy_joint_action"], 0) + 1
+    n = len(results)
+    return {
+        "algorithm": first["algorithm"],
+        "setting": first["setting"],
+        "setting_name": first["setting_name"],
+        "environment": first["environment"],
+        "rho": first["rho"] if first["environment"] != "deterministic" else None,
+        "channel": first["channel"],
+        "runs": n,
+        "seeds": [r["seed"] for r in results],
+        "iterations": first["iterations"],
+        "converged_fraction": len(conv) / n,
+        "median_convergence_iteration": statistics.median(conv) if conv else None,
+        "mean_convergence_iteration": statistics.mean(conv) if conv else None,
+        "messages_per_iteration": statistics.mean(r["messages"]["per_iteration"] for r in results),
+        "energy_joules_total": statistics.mean(r["energy_joules"]["total"] for r in results),
+        "energy_joules_parts": {part: statistics.mean(r["energy_joules"][part] for r in results)
+                                for part in ("cpu", "radio", "led")},
+        "mean_global_reward": statistics.mean(r["mean_global_reward"] for r in results),
+        "greedy_optimal_fraction": statistics.mean(r["greedy_optimal_fraction"] for r in results),
+        "cells": {k: statistics.mean(r["cells"][k] for r in results) for k in ("dark", "lit_once", "overlit")},
+        "lamp_energy": statistics.mean(r["lamp_energy"] for r in results),
+        "optimal_joint_actions": optimal,
+        "greedy_joint_actions": dict(sorted(finals.items(), key=lambda kv: (-kv[1], kv[0]))),
+        "convergence_curve": convergence_curve(conv, n, first["iterations"]),
+    }
+
+
+def convergence_curve(conv, runs, iterations, points=20):
+    """Fraction of runs converged by iteration t, at `points` even steps."""
+    out = []
+    for i in range(1, points + 1):
+        t = iterations * i // points
+        out.append([t, sum(1 for c in conv if c <= t) / runs])
+    return out

@@ -1,0 +1,74 @@
+#ifndef SIM_ROOM_H
+#define SIM_ROOM_H
+
+/* The light-grid room as the simulator's environment model: what a room node
+ * does on the testbed, computed inside the simulator. Mote k of the setting
+ * (1-based) is node k; node 0 is the room's place and runs no learner.
+ *
+ * An iteration is a barrier. Each mote sets its lamp (sim_room_act); when
+ * every mote of the setting has acted, or SIM_ROOM_DEADLINE_MS after the first
+ * one did, the room draws the performed levels from the environment (motes in
+ * id order, so the draws do not depend on event timing), evaluates the room
+ * and, SIM_ROOM_SENSE_MS later, gives each mote that acted its light class and
+ * local reward. A mote that did not act keeps its lamp where it was. After the
+ * configured number of iterations the observation says `last` and the run
+ * stops SIM_ROOM_GRACE_MS later, time for the motes' final serial reports. */
+
+#include "lightgrid.h"
+#include "sim_core.h"
+
+#define SIM_ROOM_SENSE_MS 10
+#define SIM_ROOM_DEADLINE_MS 200
+#define SIM_ROOM_GRACE_MS 1000
+
+typedef struct {
+  uint32_t iterations;             /* evaluated so far */
+  int64_t global_reward_sum;
+  uint64_t dark_cells, lit_once_cells, overlit_cells;   /* summed over iterations */
+  int64_t lamp_cost_sum;
+  uint32_t greedy_optimal;         /* iterations whose greedy joint action was optimal */
+  uint32_t performed_optimal;      /* iterations whose performed joint action was optimal */
+  int64_t converged_at;            /* greedy optimal from here to the end; -1: it is not at the end */
+  uint32_t final_greedy;           /* joint index of the last iteration's greedy joint action */
+  uint32_t missing_acts;           /* motes absent when a deadline closed an iteration */
+} sim_room_stats_t;
+
+typedef struct {
+  uint32_t observations;
+  int64_t reward_sum;
+  uint8_t level;                   /* the lamp as it is */
+  uint8_t state;
+} sim_room_mote_t;
+
+/* Loads the setting and arms the room; -1 with sim_last_error() on bad input.
+ * `window` > 0 keeps per-window means (sim_room_window) for plots. */
+int sim_room_configure(const char *setting_path, const char *environment, double rho,
+                       uint64_t seed, uint32_t iterations, uint32_t window);
+void sim_room_disable(void);
+int sim_room_active(void);
+const lg_setting_t *sim_room_setting(void);
+lg_env_kind_t sim_room_environment(void);
+double sim_room_rho(void);
+
+/* The current mote's side. register: its observation event (at Init). */
+int sim_room_member(void);
+void sim_room_register(sim_event_t *observed);
+/* 0 accepted; -1 not a room mote, or the experiment is over. */
+int sim_room_act(uint8_t level, uint8_t greedy);
+void sim_room_observation(uint32_t *iteration, uint8_t *state, int32_t *reward, uint8_t *last);
+
+void sim_room_stats(sim_room_stats_t *out);
+void sim_room_mote(int node, sim_room_mote_t *out);
+/* Window w (0-based) of `window` iterations: mean global reward and the
+ * fraction of its iterations whose greedy joint action was optimal. 0 when w
+ * is beyond what has been evaluated. */
+int sim_room_window(uint32_t w, double *mean_reward, double *greedy_optimal_fraction);
+uint32_t sim_room_window_size(void);
+/* Optional per-iteration snapshots of performed levels at chosen iterations,
+ * printed by the batch runner. */
+int sim_room_snapshot_at(uint32_t iteration);
+int sim_room_snapshot(uint32_t i, uint32_t *iteration, uint8_t *chosen, uint8_t *performed,
+                      uint8_t *greedy, lg_outcome_t *outcome);
+uint32_t sim_room_snapshot_count(void);
+
+#endif
