@@ -5,7 +5,7 @@
 #   make sim     build every simulator application
 #   make mica2   build every Mica2 firmware and the simavr harness
 #   make test    run the test suite
-#   make bench   simulator speed figures
+#   make bench   simulator speed figures (light-grid runs, events per second)
 #   make clean   remove build outputs
 
 KNOWN_GOALS := all deps sim mica2 test bench clean help
@@ -15,7 +15,7 @@ $(error unknown target '$(firstword $(UNKNOWN_GOALS))' (targets: $(KNOWN_GOALS))
 endif
 
 PYTHON := .venv/bin/python
-SIM_APPS := apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
+SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
             apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter
 MICA2_APPS := apps/Blink apps/tests/SerialCounter
 HARNESS := platforms/mica2/simavr
@@ -44,5 +44,6 @@ bench:
 
 clean:
 	@for app in $(SIM_APPS) $(MICA2_APPS); do rm -rf $$app/build; done
+	rm -rf lib/lightgrid/build
 	@$(MAKE) -s -C $(HARNESS) clean
 	rm -rf build

@@ -180,3 +180,23 @@ def test_watch_png(tmp_path):
 def test_watch_rejects_an_iteration_past_the_end():
     done = run([LIGHTGRID, "watch", "--iterations", "100", "--at", "100"])
     assert done.returncode == 2 and "not below --iterations" in done.stderr
+
+
+def test_python_api_runs_the_room():
+    import TOSSIM
+    sim_dir = experiment.build("il", "2")
+    t = TOSSIM.Tossim([], app=sim_dir, motes=6)
+    t.randomSeed(5)
+    t.room().configure(SETTING2, "partial", 0.3, seed=5, iterations=400)
+    with pytest.raises(TOSSIM.SimError, match="environment 'windy'"):
+        t.room().configure(SETTING2, "windy")
+    assert t.room().active()
+    for k in range(1, 6):
+        t.getNode(k).bootAtTime(int(t.ticksPerSecond() * 0.01 * k))
+    t.runFor(400 * 0.25 + 5)
+    st = t.room().stats()
+    assert st["iterations"] == 400
+    for k in range(1, 6):
+        assert t.getNode(k).getVariable("LightGridP.completed").getData() == 400
+        assert t.getNode(k).getVariable("LightGridP.rewardTotal").getData() == t.room().mote(k)["reward_sum"]
+    assert t.getNode(0).getVariable("LightGridP.completed").getData() == 0   # the room's node

@@ -44,6 +44,20 @@ class _RadioStats(ctypes.Structure):
         "rx_missed", "congestion_backoffs", "acked")]
 
 
+class _RoomStats(ctypes.Structure):
+    _fields_ = [("iterations", ctypes.c_uint32), ("global_reward_sum", ctypes.c_int64),
+                ("dark_cells", ctypes.c_uint64), ("lit_once_cells", ctypes.c_uint64),
+                ("overlit_cells", ctypes.c_uint64), ("lamp_cost_sum", ctypes.c_int64),
+                ("greedy_optimal", ctypes.c_uint32), ("performed_optimal", ctypes.c_uint32),
+                ("converged_at", ctypes.c_int64), ("final_greedy", ctypes.c_uint32),
+                ("missing_acts", ctypes.c_uint32)]
+
+
+class _RoomMote(ctypes.Structure):
+    _fields_ = [("observations", ctypes.c_uint32), ("reward_sum", ctypes.c_int64),
+                ("level", ctypes.c_uint8), ("state", ctypes.c_uint8)]
+
+
 def _find_library(app):
     candidates = []
     if app is None:
@@ -97,6 +111,11 @@ def _bind(lib):
         "sim_serial_output": (ctypes.POINTER(ctypes.c_uint8), [ctypes.c_int, ctypes.POINTER(ctypes.c_size_t)]),
         "sim_serial_clear": (None, [ctypes.c_int]),
         "sim_serial_inject": (ctypes.c_int, [ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t, ctypes.c_int64]),
+        "sim_room_configure": (ctypes.c_int, [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_double,
+                                              ctypes.c_uint64, ctypes.c_uint32, ctypes.c_uint32]),
+        "sim_room_active": (ctypes.c_int, []),
+        "sim_room_stats": (None, [ctypes.POINTER(_RoomStats)]),
+        "sim_room_mote": (None, [ctypes.c_int, ctypes.POINTER(_RoomMote)]),
     }
     for name, (restype, argtypes) in sig.items():
         fn = getattr(lib, name)
@@ -251,6 +270,36 @@ class Radio:
         return self._lib.sim_radio_airtime(frame_len, 1 if unicast else 0)
 
 
+class Room:
+    """The light-grid room as the simulator's environment model
+    (tossim/core/sim_room.h): mote k of the setting is node k, node 0 is the
+    room's. Configure it before the motes boot."""
+
+    def __init__(self, sim):
+        self._lib = sim._lib
+        self._sim = sim
+
+    def configure(self, setting, environment="deterministic", rho=0.2, seed=1, iterations=60000,
+                  window=0):
+        if self._lib.sim_room_configure(os.fsencode(setting), environment.encode(), float(rho),
+                                        seed, iterations, window):
+            raise SimError(self._sim._error())
+
+    def active(self):
+        return bool(self._lib.sim_room_active())
+
+    def stats(self):
+        """Iterations evaluated, reward and cell sums, and convergence so far."""
+        st = _RoomStats()
+        self._lib.sim_room_stats(ctypes.byref(st))
+        return {name: getattr(st, name) for name, _ in st._fields_}
+
+    def mote(self, node):
+        m = _RoomMote()
+        self._lib.sim_room_mote(node, ctypes.byref(m))
+        return {name: getattr(m, name) for name, _ in m._fields_}
+
+
 class Tossim:
     def __init__(self, vars=None, app=None, motes=None):
         """vars is accepted for TOSSIM compatibility (variables come from app.xml).
@@ -270,6 +319,7 @@ class Tossim:
         self._nodes = {}
         self._channels = []
         self._radio = Radio(self)
+        self._room = None
 
     def _error(self):
         return self._lib.sim_last_error().decode()
@@ -352,6 +402,11 @@ class Tossim:
 
     def radio(self):
         return self._radio
+
+    def room(self):
+        if self._room is None:
+            self._room = Room(self)
+        return self._room
 
     def addChannel(self, name, stream):
         """Routes dbg(name, ...) output to a file object with a fileno()."""
