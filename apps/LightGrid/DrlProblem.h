@@ -12,5 +12,15 @@
 #define DRL_LOCAL_REWARD_MAX LG_SETTING_LOCAL_REWARD_MAX
 #define DRL_GLOBAL_REWARD_MIN LG_SETTING_GLOBAL_REWARD_MIN
 #define DRL_GLOBAL_REWARD_MAX LG_SETTING_GLOBAL_REWARD_MAX
+/* Coordination graph: bit j of entry i is set when agents i and j are neighbours. */
+#define DRL_NEIGHBOURS LG_SETTING_NEIGHBOURS
+#define DRL_NEIGHBOUR_COUNT LG_SETTING_NEIGHBOUR_COUNT
+
+/* Mote k of the setting is node k; node 0 is the room's. Agents are indexed
+ * from 0. */
+#define DRL_AGENT_OF_NODE(node) ((uint8_t)((node) - 1))
+#define DRL_NODE_OF_AGENT(agent) ((am_addr_t)((agent) + 1))
+#define DRL_NODE_IS_AGENT(node) ((node) >= 1 && (node) <= DRL_AGENTS)
+#define DRL_ALL_AGENTS ((uint8_t)((1U << DRL_AGENTS) - 1))
 
 #endif

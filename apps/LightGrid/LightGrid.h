@@ -19,6 +19,7 @@
 #endif
 
 enum {
+  LIGHTGRID_STOP_RETRY_MS = 10,
   AM_LIGHTGRID_STATUS = 0x50,
   AM_LIGHTGRID_TRAFFIC = 0x51,
   LIGHTGRID_SETTLED = 1,      /* flags */
@@ -44,6 +45,8 @@ typedef nx_struct lightgrid_traffic {
   nx_uint32_t sent;
   nx_uint32_t received;
   nx_uint32_t missed;         /* waited for and not received in time */
+  nx_uint32_t late;           /* received for an iteration already closed */
+  nx_uint32_t duplicate;      /* received twice */
   nx_uint32_t bytes_sent;
   nx_uint32_t bytes_received;
 } lightgrid_traffic_t;

@@ -39,6 +39,7 @@ implementation {
   uint32_t reportIteration;
 
   void iterationDone();
+  void finish();
   void sendStatus();
   void sendTraffic();
 
@@ -75,8 +76,23 @@ implementation {
     call Leds.set(level == 0 ? 0 : level == 1 ? LEDS_LED0 : LEDS_LED0 | LEDS_LED1);
   }
 
+  /* The experiment is over: the radio goes off first, so that the final
+   * report's radio time and message counts are the whole of it; a frame
+   * still going out is waited for. */
+  void finish() {
+    error_t err = call RadioControl.stop();
+    if (err == EBUSY)
+      call Iteration.startOneShot(LIGHTGRID_STOP_RETRY_MS);
+    else if (err != SUCCESS)
+      sendStatus();
+  }
+
   event void Iteration.fired() {
     uint8_t g;
+    if (finished) {
+      finish();
+      return;
+    }
     if (waiting) {
       if (overruns < 0xffff)
         overruns++;
@@ -101,7 +117,7 @@ implementation {
     nextState = s;
     pendingReward = reward;
     last = isLast;
-    if (call Learner.learn(s, reward) != SUCCESS)
+    if (call Learner.learn(iteration, s, reward) != SUCCESS)
       iterationDone();
   }
 
@@ -121,12 +137,9 @@ implementation {
     completed++;
     waiting = FALSE;
     if (last) {
-      /* The experiment is over: the radio goes off first, so that the final
-       * report's radio time is the whole of it. */
       finished = TRUE;
       call Iteration.stop();
-      if (call RadioControl.stop() != SUCCESS)
-        sendStatus();
+      finish();
     } else if (completed % LIGHTGRID_REPORT_EVERY == 0) {
       sendStatus();
     }
@@ -191,6 +204,8 @@ implementation {
     m->sent = t.sent;
     m->received = t.received;
     m->missed = t.missed;
+    m->late = t.late;
+    m->duplicate = t.duplicate;
     m->bytes_sent = t.bytesSent;
     m->bytes_received = t.bytesReceived;
     trafficKind++;

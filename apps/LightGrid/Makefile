@@ -27,7 +27,8 @@ BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))
 GEN_DIR := $(BUILDDIR)/gen
 LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/lightgrid/build/lightgrid-gen
 PREBUILD := $(GEN_DIR)/LightGridSetting.h
-override CFLAGS += -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
+# Room for the serial reports (lightgrid_traffic is 33 bytes) and the learners' messages.
+override CFLAGS += -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
 
 include ../../support/make/Makerules
 

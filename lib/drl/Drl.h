@@ -52,6 +52,24 @@
 #define DRL_TEMPERATURE_DECAY32 4294537821UL
 #endif
 
+/* How long a learner waits for its neighbours' messages in an iteration. */
+#ifndef DRL_EXCHANGE_TIMEOUT_MS
+#define DRL_EXCHANGE_TIMEOUT_MS 150
+#endif
+
+/* Weights f(i,j) of neighbour j's reward or value in mote i's update (DR,
+ * DVF), j in N+(i) = i and its neighbours:
+ *   DRL_WEIGHTS_CONSERVING (default): f(i,j) = 1 / |N+(j)|: each mote's
+ *     reward is split equally over its neighbourhood, so that the weighted
+ *     rewards of all motes still add up to the global reward;
+ *   DRL_WEIGHTS_AVERAGING: f(i,j) = 1 / |N+(i)|: each mote averages its
+ *     neighbourhood. The two agree where every mote has as many neighbours. */
+#define DRL_WEIGHTS_CONSERVING 1
+#define DRL_WEIGHTS_AVERAGING 2
+#ifndef DRL_WEIGHTS
+#define DRL_WEIGHTS DRL_WEIGHTS_CONSERVING
+#endif
+
 /* The value bound of section 1.1 of the algorithms reference: rewards within
  * +-rmax give values within rmax / (1 - gamma). */
 #define DRL_VALUE_BOUND(rmax) \
@@ -87,9 +105,27 @@ static inline uint8_t drl_visit_shift(uint8_t *visits)
 
 /* A learner's own messages, by kind (lib/drl/Traffic.nc). */
 typedef struct {
-  uint32_t sent, received, missed;
+  uint32_t sent, received, missed, late, duplicate;
   uint32_t bytesSent, bytesReceived;
 } drl_traffic_t;
+
+#ifdef DRL_NEIGHBOURS
+static const uint8_t drl_neighbour_masks[DRL_AGENTS] = DRL_NEIGHBOURS;
+static const uint8_t drl_neighbour_counts[DRL_AGENTS] = DRL_NEIGHBOUR_COUNT;
+
+static inline uint8_t drl_neighbours(uint8_t agent)
+{
+  return agent < DRL_AGENTS ? drl_neighbour_masks[agent] : 0;
+}
+
+/* f(i,j) x, with x in setting units, as 1/256 units rounded to nearest. */
+static inline int32_t drl_weighted256(uint8_t i, uint8_t j, int32_t x)
+{
+  int32_t d = 1 + drl_neighbour_counts[DRL_WEIGHTS == DRL_WEIGHTS_AVERAGING ? i : j];
+  int32_t v = x * 256;
+  return (v >= 0 ? v + d / 2 : v - d / 2) / d;
+}
+#endif
 
 #include "LearnerConfig.h"
 

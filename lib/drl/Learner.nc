@@ -8,8 +8,8 @@ interface Learner {
   command uint8_t choose(uint8_t state);
   command uint8_t greedy(uint8_t state);
 
-  /* The room's answer for the action last chosen: the next state and the
-   * local reward in the setting's integer units. */
-  command error_t learn(uint8_t nextState, int32_t reward);
+  /* The room's answer for the action last chosen in `iteration`: the next
+   * state and the local reward in the setting's integer units. */
+  command error_t learn(uint32_t iteration, uint8_t nextState, int32_t reward);
   event void learnt(error_t result);
 }

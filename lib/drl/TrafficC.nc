@@ -27,6 +27,16 @@ implementation {
       counts[kind].missed++;
   }
 
+  command void Traffic.late(uint8_t kind) {
+    if (kind < DRL_MESSAGE_KINDS)
+      counts[kind].late++;
+  }
+
+  command void Traffic.duplicate(uint8_t kind) {
+    if (kind < DRL_MESSAGE_KINDS)
+      counts[kind].duplicate++;
+  }
+
   command void TrafficLog.read(uint8_t kind, drl_traffic_t* out) {
     if (kind < DRL_MESSAGE_KINDS)
       *out = counts[kind];

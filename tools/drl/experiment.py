@@ -22,6 +22,7 @@ SETTINGS_DIR = room.SETTINGS_DIR
 ENVIRONMENTS = ("deterministic", "partial", "full")
 CHANNELS = ("ideal", "radio")
 WINDOW = 1000          # iterations per point of the reward and convergence curves
+TRAFFIC_FIELDS = ("sent", "received", "missed", "late", "duplicate", "bytes_sent", "bytes_received")
 BOOT_SPREAD = 0.05     # seconds: the motes start within one iteration of each other
 
 
@@ -141,9 +142,8 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         for t in traffic:
             last_traffic[t["kind"]] = t
         for kind, t in last_traffic.items():
-            k = kinds.setdefault(kind, {"kind": kind, "sent": 0, "received": 0, "missed": 0,
-                                        "bytes_sent": 0, "bytes_received": 0})
-            for field in ("sent", "received", "missed", "bytes_sent", "bytes_received"):
+            k = kinds.setdefault(kind, dict({"kind": kind}, **{f: 0 for f in TRAFFIC_FIELDS}))
+            for field in TRAFFIC_FIELDS:
                 k[field] += t[field]
         per_mote.append({
             "mote": m,

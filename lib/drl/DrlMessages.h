@@ -1,0 +1,27 @@
+#ifndef DRL_MESSAGES_H
+#define DRL_MESSAGES_H
+
+/* The learners' radio messages. Each carries the low 16 bits of the room's
+ * iteration number, so that a receiver recognises a message that comes late
+ * (for an iteration it has closed) or twice.
+ *
+ * The kinds that carry one number per mote and iteration (a local reward, a
+ * state value, a TD error) share the layout of drl_scalar_msg and differ by
+ * AM type. */
+
+enum {
+  AM_DRL_REWARD = 0x60,    /* a mote's local reward (GR, DR, OptDRL, FMQ) */
+  AM_DRL_VALUE = 0x61,     /* a mote's value max_b Q(s', b) (DVF) */
+  AM_DRL_DELTA = 0x62,     /* a mote's part of the global TD error (CQL) */
+  AM_DRL_VE_UP = 0x63,     /* variable elimination: a conditional payoff table (CQL) */
+  AM_DRL_VE_DOWN = 0x64,   /* variable elimination: a fixed action (CQL) */
+  AM_DRL_REPORT = 0x65,    /* state and reward to the centralized learner */
+  AM_DRL_JOINT = 0x66,     /* the centralized learner's joint action */
+};
+
+typedef nx_struct drl_scalar_msg {
+  nx_uint16_t iteration;
+  nx_int32_t value;
+} drl_scalar_msg_t;
+
+#endif
