@@ -2,10 +2,11 @@
 #include "Exploration.h"
 #include "Schedule.h"
 
-/* Boltzmann exploration, exp by the lookup table in flash. The temperature
- * decays every iteration; its inverse (one 32-bit division) is recomputed
- * every RECOMPUTE iterations only. */
-generic module BoltzmannP(int8_t VALUE_FRAC) @safe() {
+/* Boltzmann exploration, exp by the lookup table in flash. The temperature,
+ * in reward units, decays every iteration from START towards FLOOR by
+ * DECAY32 (Q0.32); its inverse (one 32-bit division) is recomputed every
+ * RECOMPUTE iterations only. */
+generic module BoltzmannP(int8_t VALUE_FRAC, uint32_t START, uint32_t FLOOR, uint32_t DECAY32) @safe() {
   provides interface Init;
   provides interface ActionSelection;
   uses interface Random;
@@ -19,16 +20,16 @@ implementation {
   /* Reward units to the values' units, before the schedule, so the
    * temperature moves smoothly to its floor instead of in whole reward units. */
   uint32_t fixedUnits(uint32_t t) {
-    return VALUE_FRAC >= 0 ? t << VALUE_FRAC : t >> -VALUE_FRAC;
+    return VALUE_FRAC >= 0 ? t << VALUE_FRAC : t >> (0 - VALUE_FRAC);   /* not -VALUE_FRAC: nesC pastes a negative argument as "-1" */
   }
 
   void setTemperature() {
-    uint32_t t = drl_decay_value(&decay, fixedUnits(DRL_TEMPERATURE_START), fixedUnits(DRL_TEMPERATURE_FLOOR));
+    uint32_t t = drl_decay_value(&decay, fixedUnits(START), fixedUnits(FLOOR));
     drl_boltzmann_set_temperature(&policy, t > 0 ? t : 1);
   }
 
   command error_t Init.init() {
-    drl_decay_init32(&decay, DRL_TEMPERATURE_DECAY32);
+    drl_decay_init32(&decay, DECAY32);
     sinceRecompute = 0;
     setTemperature();
     return SUCCESS;

@@ -52,6 +52,12 @@
 #define DRL_TEMPERATURE_DECAY32 4294537821UL
 #endif
 
+/* Where a learner that could use either takes its reward from
+ * (-DDRL_REWARD=...): its own local reward, or the global reward rebuilt by
+ * messaging (GlobalRewardC). Each such learner states its default. */
+#define DRL_REWARD_LOCAL 1
+#define DRL_REWARD_GLOBAL 2
+
 /* How long a learner waits for its neighbours' messages in an iteration. */
 #ifndef DRL_EXCHANGE_TIMEOUT_MS
 #define DRL_EXCHANGE_TIMEOUT_MS 150

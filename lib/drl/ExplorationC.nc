@@ -8,7 +8,8 @@ generic configuration ExplorationC(int8_t VALUE_FRAC) {
 implementation {
   components RandomC, MainC;
 #if DRL_EXPLORATION == DRL_BOLTZMANN
-  components new BoltzmannP(VALUE_FRAC) as Policy;
+  components new BoltzmannP(VALUE_FRAC, DRL_TEMPERATURE_START, DRL_TEMPERATURE_FLOOR,
+                            DRL_TEMPERATURE_DECAY32) as Policy;
 #else
   components new EpsilonGreedyP() as Policy;
 #endif

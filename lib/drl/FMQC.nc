@@ -1,0 +1,21 @@
+#include "Drl.h"
+
+/* FMQ with its Boltzmann schedule and the build's reward source. */
+generic configuration FMQC(uint8_t ON_TARGET) {
+  provides interface Learner;
+}
+implementation {
+  components new FMQP(ON_TARGET, FMQ_Q_FRAC) as F, MainC;
+  components new BoltzmannP(FMQ_Q_FRAC, DRL_FMQ_MAX_TEMP + 1, 1, DRL_FMQ_DECAY32) as Policy, RandomC;
+#if DRL_REWARD == DRL_REWARD_GLOBAL
+  components GlobalRewardC as Reward;
+#else
+  components LocalRewardC as Reward;
+#endif
+  Learner = F;
+  F.Exploration -> Policy;
+  F.RewardSource -> Reward;
+  Policy.Random -> RandomC;
+  MainC.SoftwareInit -> F;
+  MainC.SoftwareInit -> Policy;
+}

@@ -1,0 +1,38 @@
+#ifndef LEARNER_CONFIG_H
+#define LEARNER_CONFIG_H
+
+/* Optimistic DRL: Lauer and Riedmiller's distributed Q-learning (ICML 2000;
+ * section 5 of the algorithms reference). Renaud's own variant is not known;
+ * this is the original algorithm:
+ *   q(s,a) <- max(q(s,a), r + gamma max_b q(s',b))       (no learning rate)
+ *   pi(s) <- a only if max_b q(s,b) strictly increased     (coordination rule)
+ * acting epsilon-greedily around pi (the epsilon schedule of Drl.h), greedy
+ * action pi(s). q starts at the lower bound R_min / (1 - gamma) (0 when
+ * rewards are never negative, as in the paper), and gamma's product is
+ * floored so that q stays a lower bound of the optimistic value.
+ *
+ * The algorithm assumes a common reward: by default the global reward,
+ * rebuilt by messaging as GR does (DRL_REWARD=DRL_REWARD_GLOBAL: one
+ * broadcast per mote per iteration; a reward missing after
+ * DRL_EXCHANGE_TIMEOUT_MS is the last one heard from that mote). With
+ * -DDRL_REWARD=DRL_REWARD_LOCAL it uses the mote's own reward and sends
+ * nothing (for games whose reward is common already). */
+#define DRL_NAME "optdrl"
+
+#ifndef DRL_REWARD
+#define DRL_REWARD DRL_REWARD_GLOBAL
+#endif
+#if DRL_REWARD == DRL_REWARD_GLOBAL
+#define DRL_MESSAGE_KINDS 1
+#define DRL_KIND_REWARD 0
+#define OPT_REWARD_MIN DRL_GLOBAL_REWARD_MIN
+#define OPT_REWARD_MAX DRL_GLOBAL_REWARD_MAX
+#else
+#define DRL_MESSAGE_KINDS 0
+#define OPT_REWARD_MIN DRL_LOCAL_REWARD_MIN
+#define OPT_REWARD_MAX DRL_LOCAL_REWARD_MAX
+#endif
+
+#define OPT_Q_FRAC DRL_FRAC_FOR(DRL_VALUE_BOUND(DRL_ABS_MAX(OPT_REWARD_MIN, OPT_REWARD_MAX)))
+
+#endif

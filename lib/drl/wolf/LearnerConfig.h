@@ -1,0 +1,43 @@
+#ifndef LEARNER_CONFIG_H
+#define LEARNER_CONFIG_H
+
+/* WoLF-PHC (Bowling and Veloso 2002; section 8 of the algorithms reference),
+ * per state s of the mote:
+ *   Q(s,a) += alpha (r + gamma max_b Q(s',b) - Q(s,a))     (as QLearnerP)
+ *   C(s) += 1;  avg(s,.) += (pi(s,.) - avg(s,.)) / C(s)
+ *   delta = delta_w if sum_a pi(s,a) Q(s,a) > sum_a avg(s,a) Q(s,a) (winning)
+ *           else delta_l
+ *   every non-greedy a gives up min(pi(s,a), delta / (|A| - 1)) to the
+ *   greedy action argmax_a Q(s,a).
+ * Acting: with probability epsilon (the schedule of Drl.h) a uniform action,
+ * otherwise a draw from pi(s,.); the greedy action reported is argmax_a
+ * pi(s,a). Deviations, for the 8-bit mote: pi and avg are Q0.16 with the
+ * probabilities of a state summing to 65535 exactly (the greedy action takes
+ * the remainder), and the steps are constant (delta_w = 2^-10, delta_l =
+ * 4 delta_w) instead of the paper's 1/(20000 + t), which falls below one LSB
+ * of Q0.16 within the run. WoLF is a learner for general-sum games: it uses
+ * the mote's own reward (-DDRL_REWARD=DRL_REWARD_GLOBAL for the global one).
+ * Messages: none with the local reward. */
+#define DRL_NAME "wolf"
+
+#ifndef DRL_WOLF_DELTA_WIN16
+#define DRL_WOLF_DELTA_WIN16 64U
+#endif
+#ifndef DRL_WOLF_DELTA_LOSE16
+#define DRL_WOLF_DELTA_LOSE16 256U
+#endif
+
+#ifndef DRL_REWARD
+#define DRL_REWARD DRL_REWARD_LOCAL
+#endif
+#if DRL_REWARD == DRL_REWARD_GLOBAL
+#define DRL_MESSAGE_KINDS 1
+#define DRL_KIND_REWARD 0
+#define WOLF_REWARD_BOUND DRL_ABS_MAX(DRL_GLOBAL_REWARD_MIN, DRL_GLOBAL_REWARD_MAX)
+#else
+#define DRL_MESSAGE_KINDS 0
+#define WOLF_REWARD_BOUND DRL_ABS_MAX(DRL_LOCAL_REWARD_MIN, DRL_LOCAL_REWARD_MAX)
+#endif
+#define WOLF_Q_FRAC DRL_FRAC_FOR(DRL_VALUE_BOUND(WOLF_REWARD_BOUND))
+
+#endif
