@@ -3,8 +3,9 @@
 #   make sim DRL=il SETTING=2          build/il-setting2/sim/simapp
 #   make mica2 DRL=dvf SETTING=3       build/dvf-setting3/mica2/main.exe
 # DRL names a directory of lib/drl/ (il, ...); SETTING is a number (a file of
-# lib/lightgrid/settings/) or the path of a setting file. The setting's
-# constants are generated into the build directory by lightgrid-gen.
+# lib/lightgrid/settings/), the path of a setting file, or the path of a matrix
+# game (lib/games/*.game, for testing the learners). The setting's constants
+# are generated into the build directory by lightgrid-gen (game-gen for a game).
 COMPONENT=LightGridAppC
 
 LIGHTGRID_ROOT := $(abspath ../..)
@@ -23,18 +24,31 @@ ifeq ($(wildcard $(SETTING_FILE)),)
 $(error SETTING=$(SETTING): there is no setting file $(SETTING_FILE))
 endif
 
-BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))
+# A build directory per learner, setting and extra flags (DEFINES, e.g.
+# DEFINES="-DDRL_GAMMA16=0"), so that builds of different cases live side by side.
+DEFINES ?=
+BUILD_TAG := $(if $(strip $(DEFINES)),-$(shell echo '$(strip $(DEFINES))' | md5sum | cut -c1-8))
+BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(BUILD_TAG)
 GEN_DIR := $(BUILDDIR)/gen
+ifeq ($(suffix $(SETTING_FILE)),.game)
+LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/games/build/game-gen
+GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/games
+else
 LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/lightgrid/build/lightgrid-gen
+GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/lightgrid
+endif
+# Six motes are all a light grid needs (node 0 is the room's); a small
+# simulator build keeps each mote's variables close together.
+SIM_MAX_MOTES ?= 16
 PREBUILD := $(GEN_DIR)/LightGridSetting.h
 # Room for the serial reports (lightgrid_traffic is 33 bytes) and the learners' messages.
-override CFLAGS += -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
+override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
 
 include ../../support/make/Makerules
 
 .PHONY: $(LIGHTGRID_GEN)
 $(LIGHTGRID_GEN):
-	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/lib/lightgrid
+	@$(MAKE) -s -C $(GEN_MAKE_DIR)
 
 # Replaced only when its text changes, so an unchanged setting rebuilds nothing.
 $(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)

@@ -15,9 +15,11 @@
 #ifndef DRL_FMQ_DECAY32
 #define DRL_FMQ_DECAY32 4269274647UL
 #endif
-/* fmqb: a target within this many reward units of maxR counts as maxR again. */
-#ifndef DRL_FMQ_TOLERANCE
-#define DRL_FMQ_TOLERANCE 1
+/* fmqb: a target within this many 1/256 reward units of maxR counts as maxR
+ * again (default a quarter unit: payoffs one unit apart, as 6 and 7 in the
+ * climbing game, stay apart). */
+#ifndef DRL_FMQ_TOLERANCE256
+#define DRL_FMQ_TOLERANCE256 64
 #endif
 
 /* FMQ assumes a common reward: by default the global reward, rebuilt by

@@ -8,7 +8,8 @@
  * T(x) = e^(-s x) * max_temp + 1. The greedy action is argmax EV.
  * The sample is the immediate reward r (ON_TARGET = 0) or the bootstrapped
  * target r + gamma max_b Q(s',b) (ON_TARGET = 1); a target is "the maximum
- * again" within DRL_FMQ_TOLERANCE reward units, since it moves as Q learns.
+ * again" within DRL_FMQ_TOLERANCE256 / 256 reward units, since it moves as Q
+ * learns.
  * n is capped at 4096 by halving n and nmax together, which keeps their
  * ratio. Q itself is learnt as by QLearnerP. */
 generic module FMQP(uint8_t ON_TARGET, int8_t VALUE_FRAC) @safe() {
@@ -67,7 +68,7 @@ implementation {
 
   void count(int16_t sample) {
     int16_t* m = &maxR[state][action];
-    int16_t tolerance = ON_TARGET ? fix_from_int(DRL_FMQ_TOLERANCE, VALUE_FRAC) : 0;
+    int16_t tolerance = ON_TARGET ? fix_from_int(DRL_FMQ_TOLERANCE256, VALUE_FRAC - 8) : 0;
     if (*m == FIX16_UNVISITED || sample > fix_sat16((int32_t)*m + tolerance)) {
       *m = sample;
       nmax[state][action] = 1;

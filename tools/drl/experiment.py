@@ -55,16 +55,18 @@ def setting_label(setting):
 _builds = {}
 
 
-def build(algorithm, setting):
-    """The simulator build of LightGrid for this learner and setting (built once per process)."""
+def build(algorithm, setting, defines=""):
+    """The simulator build of LightGrid for this learner and setting, with
+    extra -D flags (built once per process)."""
     if algorithm not in algorithms():
         raise ExperimentError("no algorithm '%s' (known: %s)" % (algorithm, ", ".join(algorithms())))
     path = setting_file(setting)
-    key = (algorithm, path)
+    key = (algorithm, path, defines)
     if key not in _builds:
-        label = os.path.splitext(os.path.basename(path))[0]
-        _builds[key] = simrun.build(APP, {"DRL": algorithm, "SETTING": path},
-                                    build_dir=os.path.join("build", "%s-%s" % (algorithm, label)))
+        variables = {"DRL": algorithm, "SETTING": path}
+        if defines:
+            variables["DEFINES"] = defines
+        _builds[key] = simrun.build(APP, variables)
     return _builds[key]
 
 

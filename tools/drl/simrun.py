@@ -19,16 +19,19 @@ def app_dir(app):
     return d
 
 
-def build(app, variables=None, build_dir="build"):
+def build(app, variables=None):
     """`make sim` for apps/<app> with make variables (e.g. DRL=il); returns
-    <build_dir>/sim, build_dir being where the application's Makefile builds
-    with those variables."""
+    the build's sim directory (where the application's Makefile says it
+    builds with those variables)."""
     d = app_dir(app)
-    cmd = ["make", "-s", "sim"] + ["%s=%s" % kv for kv in sorted((variables or {}).items())]
-    done = subprocess.run(cmd, cwd=d, capture_output=True, text=True)
+    words = ["%s=%s" % kv for kv in sorted((variables or {}).items())]
+    done = subprocess.run(["make", "-s", "sim"] + words, cwd=d, capture_output=True, text=True)
     if done.returncode != 0:
-        raise RunError("%s in %s failed:\n%s" % (" ".join(cmd), d, done.stderr.strip()))
-    return os.path.join(d, build_dir, "sim")
+        raise RunError("make sim %s in %s failed:\n%s" % (" ".join(words), d, done.stderr.strip()))
+    where = subprocess.run(["make", "-s", "builddir"] + words, cwd=d, capture_output=True, text=True)
+    if where.returncode != 0:
+        raise RunError("make builddir in %s failed:\n%s" % (d, where.stderr.strip()))
+    return os.path.join(where.stdout.strip(), "sim")
 
 
 def batch(sim_dir, **options):

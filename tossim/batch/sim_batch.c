@@ -184,26 +184,31 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
   }
 }
 
-static void joint_string(const uint8_t *levels, char *buf)
-{
-  lg_joint_string(sim_room_setting(), levels, buf);
-}
-
 /* The light-grid experiment's results, for scripts/lightgrid. */
 static void print_room(void)
 {
-  const lg_setting_t *s = sim_room_setting();
   sim_room_stats_t st;
   uint8_t levels[LG_MAX_MOTES];
   char joint[LG_MAX_MOTES + 1];
+  int motes = sim_room_motes();
   sim_room_stats(&st);
   double n = st.iterations ? (double)st.iterations : 1.0;
-  double cells = n * s->rows * s->cols;
-  lg_joint_levels(s, st.final_greedy, levels);
-  joint_string(levels, joint);
-  printf("setting: %s\n", s->name);
+  double cells = n * (sim_room_cells() ? sim_room_cells() : 1);
+  sim_room_joint_levels(st.final_greedy, levels);
+  sim_room_joint_string(levels, joint);
+  printf("setting: %s\n", sim_room_name());
   printf("environment: %s\n", lg_env_kind_name(sim_room_environment()));
   printf("rho: %g\n", sim_room_rho());
+  printf("optimal_joint_actions:");
+  for (uint32_t j = 0, first = 1; j < sim_room_joint_count(); j++)
+    if (sim_room_optimal(j)) {
+      char o[LG_MAX_MOTES + 1];
+      sim_room_joint_levels(j, levels);
+      sim_room_joint_string(levels, o);
+      printf("%s%s", first ? " " : ",", o);
+      first = 0;
+    }
+  printf("\n");
   printf("iterations: %u\n", st.iterations);
   printf("converged_at: %lld\n", (long long)st.converged_at);
   printf("final_greedy: %s\n", joint);
@@ -215,7 +220,7 @@ static void print_room(void)
   printf("overlit_fraction: %.6f\n", st.overlit_cells / cells);
   printf("lamp_energy: %lld\n", (long long)st.lamp_cost_sum);
   printf("missing_acts: %u\n", st.missing_acts);
-  for (int k = 1; k <= s->motes; k++) {
+  for (int k = 1; k <= motes; k++) {
     sim_room_mote_t m;
     sim_room_mote(k, &m);
     printf("room mote %d: observations %u reward_sum %lld level %u state %u\n", k, m.observations,
@@ -229,14 +234,14 @@ static void print_room(void)
   lg_outcome_t out;
   for (uint32_t i = 0; sim_room_snapshot(i, &t, chosen, performed, greedy, &out); i++) {
     char c[LG_MAX_MOTES + 1], p[LG_MAX_MOTES + 1], g[LG_MAX_MOTES + 1];
-    joint_string(chosen, c);
-    joint_string(performed, p);
-    joint_string(greedy, g);
+    sim_room_joint_string(chosen, c);
+    sim_room_joint_string(performed, p);
+    sim_room_joint_string(greedy, g);
     printf("snapshot %u: chosen %s performed %s greedy %s global %d local", t, c, p, g, out.global);
-    for (int k = 0; k < s->motes; k++)
+    for (int k = 0; k < motes; k++)
       printf("%s%d", k ? "," : " ", out.local[k]);
     printf(" state ");
-    for (int k = 0; k < s->motes; k++)
+    for (int k = 0; k < motes; k++)
       printf("%u", out.state[k]);
     printf("\n");
   }
@@ -256,13 +261,15 @@ int main(int argc, char **argv)
   parse(&o, argc, argv, 0);
   int room_motes = 0;
   if (o.setting) {
-    lg_setting_t setting;
-    char err[512];
-    if (lg_setting_load(o.setting, &setting, err, sizeof err)) {
-      fprintf(stderr, "simapp: error: %s\n", err);
+    /* The room needs the simulation's size first: configure it in a
+     * throw-away simulation of the largest size to learn its mote count. */
+    if (sim_init(sim_app_max_motes()) || sim_room_configure(o.setting, o.environment, o.rho, o.seed,
+                                                           (uint32_t)o.iterations, 0)) {
+      fprintf(stderr, "simapp: error: %s\n", sim_last_error());
       return 2;
     }
-    room_motes = setting.motes;
+    room_motes = sim_room_motes();
+    sim_room_disable();
     if (!o.motes_given)
       o.motes = room_motes + 1;
     if (!o.seconds_given)

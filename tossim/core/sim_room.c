@@ -1,6 +1,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "game.h"
 #include "sim_room.h"
 
 #define MS_TICKS(ms) ((sim_time_t)(ms) * (SIM_TICKS_PER_SEC / 1000))
@@ -29,6 +30,10 @@ typedef struct {
 
 static struct {
   int active;
+  int is_game;                 /* a matrix game (game.h) instead of a light grid */
+  game_t game;
+  uint64_t game_rng;
+  uint8_t motes;
   lg_setting_t setting;
   lg_env_t env;
   lg_env_kind_t kind;
@@ -72,18 +77,71 @@ void sim_room_disable(void)
   memset(&room, 0, sizeof room);
 }
 
+static int ends_with(const char *s, const char *tail)
+{
+  size_t n = strlen(s), m = strlen(tail);
+  return n >= m && strcmp(s + n - m, tail) == 0;
+}
+
+uint32_t sim_room_joint_count(void)
+{
+  return room.is_game ? game_joint_count(&room.game) : lg_joint_count(&room.setting);
+}
+
+static uint32_t joint_index(const uint8_t *levels)
+{
+  return room.is_game ? game_joint_index(&room.game, levels) : lg_joint_index(&room.setting, levels);
+}
+
+void sim_room_joint_levels(uint32_t index, uint8_t *levels)
+{
+  uint8_t base = room.is_game ? room.game.actions : LG_LEVELS;
+  for (int i = room.motes - 1; i >= 0; i--) {
+    levels[i] = (uint8_t)(index % base);
+    index /= base;
+  }
+}
+
+void sim_room_joint_string(const uint8_t *levels, char *buf)
+{
+  for (int i = 0; i < room.motes; i++)
+    buf[i] = (char)('0' + levels[i]);
+  buf[room.motes] = '\0';
+}
+
+/* Twice the expected global reward of a joint action: exact for both models. */
+static int64_t value2(uint32_t joint)
+{
+  lg_outcome_t out;
+  uint8_t levels[LG_MAX_MOTES] = { 0 };
+  if (room.is_game)
+    return game_mean2(&room.game, joint);
+  sim_room_joint_levels(joint, levels);
+  lg_room_eval(&room.setting, levels, &out);
+  return 2 * (int64_t)out.global;
+}
+
 int sim_room_configure(const char *setting_path, const char *environment, double rho,
                        uint64_t seed, uint32_t iterations, uint32_t window)
 {
   char err[512];
   lg_setting_t s;
+  game_t g;
   lg_env_kind_t kind;
-  if (lg_setting_load(setting_path, &s, err, sizeof err)) {
+  int is_game = ends_with(setting_path, ".game");
+  int motes;
+  if (is_game ? game_load(setting_path, &g, err, sizeof err)
+              : lg_setting_load(setting_path, &s, err, sizeof err)) {
     sim_set_error("%s", err);
     return -1;
   }
   if (lg_env_parse_kind(environment, &kind)) {
     sim_set_error("environment '%s' is not one of deterministic, partial, full", environment);
+    return -1;
+  }
+  if (is_game && kind != LG_DETERMINISTIC) {
+    sim_set_error("%s is a game: its stochastic payoffs are in the file, so its environment is "
+                  "'deterministic', not '%s'", setting_path, environment);
     return -1;
   }
   if (!(rho >= 0 && rho <= 1)) {
@@ -94,26 +152,37 @@ int sim_room_configure(const char *setting_path, const char *environment, double
     sim_set_error("a run needs at least one iteration");
     return -1;
   }
-  if (s.motes + 1 > sim_max_motes()) {
-    sim_set_error("setting %s has %d motes: the simulation needs %d (node 0 is the room)",
-                  setting_path, s.motes, s.motes + 1);
+  motes = is_game ? g.agents : s.motes;
+  if (motes + 1 > sim_max_motes()) {
+    sim_set_error("%s has %d motes: the simulation needs %d (node 0 is the room)",
+                  setting_path, motes, motes + 1);
     return -1;
   }
   sim_room_disable();
-  room.setting = s;
+  room.is_game = is_game;
+  room.motes = (uint8_t)motes;
+  if (is_game) {
+    room.game = g;
+    room.game_rng = seed ^ 0x67616d6573656564ULL;
+    memset(&room.setting, 0, sizeof room.setting);
+    snprintf(room.setting.name, sizeof room.setting.name, "%s", g.name);
+    room.setting.motes = (uint8_t)motes;
+  } else {
+    room.setting = s;
+  }
   room.kind = kind;
   room.rho = rho;
   room.limit = iterations;
   /* Its own stream: the environment's draws do not depend on the radio's. */
   lg_env_init(&room.env, &room.setting, kind, rho, seed ^ 0x6c69676874677269ULL);
-  uint32_t joints = lg_joint_count(&s);
+  uint32_t joints = sim_room_joint_count();
   room.optimal = sim_must_calloc(joints, "the optimal joint actions");
-  uint32_t *best = sim_must_calloc(joints * sizeof *best, "the optimal joint actions");
-  int32_t r;
-  int n = lg_optimal_set(&s, best, (int)joints, &r);
-  for (int i = 0; i < n; i++)
-    room.optimal[best[i]] = 1;
-  free(best);
+  int64_t best = INT64_MIN;
+  for (uint32_t j = 0; j < joints; j++)
+    if (value2(j) > best)
+      best = value2(j);
+  for (uint32_t j = 0; j < joints; j++)
+    room.optimal[j] = value2(j) == best;
   room.window = window;
   if (window)
     room.windows = sim_must_calloc((iterations + window - 1) / window * sizeof *room.windows,
@@ -127,15 +196,24 @@ int sim_room_configure(const char *setting_path, const char *environment, double
   return 0;
 }
 
+int sim_room_is_game(void) { return room.is_game; }
+int sim_room_motes(void) { return room.motes; }
+const char *sim_room_name(void) { return room.setting.name; }
+int sim_room_cells(void) { return room.is_game ? 0 : room.setting.rows * room.setting.cols; }
+
+int sim_room_optimal(uint32_t joint)
+{
+  return joint < sim_room_joint_count() && room.optimal[joint];
+}
+
 int sim_room_active(void) { return room.active; }
-const lg_setting_t *sim_room_setting(void) { return &room.setting; }
 lg_env_kind_t sim_room_environment(void) { return room.kind; }
 double sim_room_rho(void) { return room.rho; }
 
 static member_t *current_member(void)
 {
   int k = sim_node();
-  if (!room.active || k < 1 || k > room.setting.motes)
+  if (!room.active || k < 1 || k > room.motes)
     return NULL;
   return &room.member[k - 1];
 }
@@ -159,7 +237,7 @@ int sim_room_act(uint8_t level, uint8_t greedy)
   m->greedy = greedy < LG_LEVELS ? greedy : 0;
   if (room.acted++ == 0)
     sim_queue_insert_for(&room.deadline, 0, sim_time() + MS_TICKS(SIM_ROOM_DEADLINE_MS));
-  if (room.acted == room.setting.motes)
+  if (room.acted == room.motes)
     evaluate();
   return 0;
 }
@@ -178,7 +256,7 @@ void sim_room_observation(uint32_t *iteration, uint8_t *state, int32_t *reward, 
 static void record(uint32_t t, const uint8_t *greedy, const lg_outcome_t *out, uint32_t performed)
 {
   sim_room_stats_t *st = &room.stats;
-  uint32_t g = lg_joint_index(&room.setting, greedy);
+  uint32_t g = joint_index(greedy);
   int greedy_ok = room.optimal[g];
   st->global_reward_sum += out->global;
   st->dark_cells += out->dark;
@@ -214,32 +292,43 @@ static void snapshot(uint32_t t, const uint8_t *chosen, const uint8_t *performed
   }
 }
 
+/* A game: everyone gets the payoff drawn for the joint action; no cells. */
+static void play(const uint8_t *performed, lg_outcome_t *out)
+{
+  memset(out, 0, sizeof *out);
+  out->global = game_play(&room.game, game_joint_index(&room.game, performed), &room.game_rng);
+  for (int i = 0; i < room.motes; i++)
+    out->local[i] = out->global;
+}
+
 static void evaluate(void)
 {
-  const lg_setting_t *s = &room.setting;
   uint8_t chosen[LG_MAX_MOTES] = { 0 }, performed[LG_MAX_MOTES] = { 0 }, greedy[LG_MAX_MOTES] = { 0 };
   lg_outcome_t out;
   sim_queue_cancel(&room.deadline);
-  for (int i = 0; i < s->motes; i++) {
+  for (int i = 0; i < room.motes; i++) {
     member_t *m = &room.member[i];
     if (m->acted)
-      m->performed = lg_env_perform(&room.env, (uint8_t)i, m->chosen);
+      m->performed = room.is_game ? m->chosen : lg_env_perform(&room.env, (uint8_t)i, m->chosen);
     else
       room.stats.missing_acts++;
     chosen[i] = m->acted ? m->chosen : m->performed;
     performed[i] = m->performed;
     greedy[i] = m->greedy;
   }
-  lg_room_eval(s, performed, &out);
+  if (room.is_game)
+    play(performed, &out);
+  else
+    lg_room_eval(&room.setting, performed, &out);
   uint32_t t = room.stats.iterations++;
-  record(t, greedy, &out, lg_joint_index(s, performed));
+  record(t, greedy, &out, joint_index(performed));
   snapshot(t, chosen, performed, greedy, &out);
   if (room.stats.iterations == room.limit) {
     room.closed = 1;
     sim_queue_insert_for(&room.stop, 0, sim_time() + MS_TICKS(SIM_ROOM_GRACE_MS));
   }
   sim_time_t when = sim_time() + MS_TICKS(SIM_ROOM_SENSE_MS);
-  for (int i = 0; i < s->motes; i++) {
+  for (int i = 0; i < room.motes; i++) {
     member_t *m = &room.member[i];
     m->state = out.state[i];
     if (!m->acted)
@@ -267,7 +356,7 @@ void sim_room_stats(sim_room_stats_t *out)
 void sim_room_mote(int node, sim_room_mote_t *out)
 {
   memset(out, 0, sizeof *out);
-  if (!room.active || node < 1 || node > room.setting.motes)
+  if (!room.active || node < 1 || node > room.motes)
     return;
   const member_t *m = &room.member[node - 1];
   out->observations = m->observations;

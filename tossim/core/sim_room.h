@@ -5,6 +5,9 @@
  * does on the testbed, computed inside the simulator. Mote k of the setting
  * (1-based) is node k; node 0 is the room's place and runs no learner.
  *
+ * The same barrier plays a matrix game (a path ending in .game): every agent
+ * gets the payoff of the joint action, and its state is always 0.
+ *
  * An iteration is a barrier. Each mote sets its lamp (sim_room_act); when
  * every mote of the setting has acted, or SIM_ROOM_DEADLINE_MS after the first
  * one did, the room draws the performed levels from the environment (motes in
@@ -46,7 +49,15 @@ int sim_room_configure(const char *setting_path, const char *environment, double
                        uint64_t seed, uint32_t iterations, uint32_t window);
 void sim_room_disable(void);
 int sim_room_active(void);
-const lg_setting_t *sim_room_setting(void);
+/* What is being played: a light-grid setting, or a matrix game (game.h). */
+int sim_room_is_game(void);
+int sim_room_motes(void);
+const char *sim_room_name(void);
+int sim_room_cells(void);                 /* 0 for a game */
+uint32_t sim_room_joint_count(void);
+int sim_room_optimal(uint32_t joint);
+void sim_room_joint_levels(uint32_t index, uint8_t *levels);
+void sim_room_joint_string(const uint8_t *levels, char *buf);
 lg_env_kind_t sim_room_environment(void);
 double sim_room_rho(void);
 
