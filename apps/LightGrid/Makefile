@@ -40,9 +40,11 @@ endif
 # Six motes are all a light grid needs (node 0 is the room's); a small
 # simulator build keeps each mote's variables close together.
 SIM_MAX_MOTES ?= 16
-PREBUILD := $(GEN_DIR)/LightGridSetting.h
+VE_GEN := $(LIGHTGRID_ROOT)/lib/drl/ve/build/ve-gen
+PREBUILD := $(GEN_DIR)/LightGridSetting.h $(GEN_DIR)/VePlan.h
 # Room for the serial reports (lightgrid_traffic is 33 bytes) and the learners' messages.
-override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
+override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
+  -I$(LIGHTGRID_ROOT)/lib/drl/ve -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
 
 include ../../support/make/Makerules
 
@@ -54,4 +56,14 @@ $(LIGHTGRID_GEN):
 $(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)
 	@mkdir -p $(GEN_DIR)
 	@$(LIGHTGRID_GEN) $(SETTING_FILE) -o $@.tmp
+	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
+
+.PHONY: $(VE_GEN)
+$(VE_GEN):
+	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/lib/drl/ve
+
+# The variable-elimination plan of the setting's coordination graph (for CQL).
+$(GEN_DIR)/VePlan.h: $(GEN_DIR)/LightGridSetting.h $(VE_GEN)
+	@masks=$$(sed -n 's/^#define LG_SETTING_NEIGHBOURS {\(.*\)}/\1/p' $< | tr -d ,); \
+	  $(VE_GEN) DRL_VE $$masks -o $@.tmp
 	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@

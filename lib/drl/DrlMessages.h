@@ -19,6 +19,25 @@ enum {
   AM_DRL_JOINT = 0x66,     /* the centralized learner's joint action */
 };
 
+/* Variable elimination's forward pass: the sender's conditional payoff table
+ * over `scope` (a bitmask of agents), only its first 3^|scope| entries sent. */
+#ifndef DRL_VE_MSG_ENTRIES
+#define DRL_VE_MSG_ENTRIES 27
+#endif
+typedef nx_struct drl_ve_up_msg {
+  nx_uint16_t iteration;
+  nx_uint8_t scope;
+  nx_int16_t table[DRL_VE_MSG_ENTRIES];
+} drl_ve_up_msg_t;
+
+/* Variable elimination's backward pass: the sender's action in the greedy
+ * joint action, and the action it chose (explored) in this iteration. */
+typedef nx_struct drl_ve_down_msg {
+  nx_uint16_t iteration;
+  nx_uint8_t best;
+  nx_uint8_t chosen;
+} drl_ve_down_msg_t;
+
 typedef nx_struct drl_scalar_msg {
   nx_uint16_t iteration;
   nx_int32_t value;

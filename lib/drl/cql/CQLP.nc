@@ -1,0 +1,291 @@
+#include "Drl.h"
+#include "DrlMessages.h"
+#include "Exploration.h"
+#include "Schedule.h"
+#include "VariableElimination.h"
+
+module CQLP @safe() {
+  provides interface Init;
+  provides interface Learner;
+  uses {
+    interface AMSend as UpSend;
+    interface Receive as UpReceive;
+    interface AMSend as DownSend;
+    interface Receive as DownReceive;
+    interface AMPacket;
+    interface Exchange as Deltas;
+    interface Timer<TMilli> as Wait;
+    interface Traffic;
+    interface Random;
+  }
+}
+implementation {
+  enum { IDLE, WAIT_UP, WAIT_DOWN, WAIT_DELTA };
+
+  /* This mote's terms: u(s_i, a_i) and, per owned edge, p(s_i, a_i, a_other). */
+  int16_t unary[DRL_STATES][DRL_ACTIONS];
+  int16_t pair[DRL_STATES][CQL_MAX_OWNED][DRL_ACTIONS][DRL_ACTIONS];
+  uint8_t other[CQL_MAX_OWNED];
+  uint8_t owned;
+  uint8_t self, scope, recipient, senders;
+  bool needed;                 /* some other mote's scope holds this one */
+
+  uint8_t phase;
+  uint16_t iteration;
+  uint8_t state, nextState, action;
+  int16_t reward;
+  uint8_t best[DRL_AGENTS];    /* the greedy joint action; stale entries stay */
+  uint8_t chosen[DRL_AGENTS];  /* the actions played this iteration */
+  ve_msg_t in[DRL_AGENTS];    /* by sender, compacted when used */
+  uint8_t inMask, downMask;
+  uint8_t upLen;
+  ve_msg_t out;
+  uint8_t br[DRL_VE_MAX_TABLE];
+  message_t upMsg, downMsg;
+  bool upBusy, downBusy;
+  drl_decay_t epsilon;
+
+  command error_t Init.init() {
+    const uint8_t scopes[DRL_AGENTS] = DRL_VE_SCOPE;
+    const uint8_t recipients[DRL_AGENTS] = DRL_VE_RECIPIENT;
+    const uint8_t allSenders[DRL_AGENTS] = DRL_VE_SENDERS;
+    const uint8_t edges[DRL_AGENTS] = DRL_VE_OWNED_EDGES;
+    uint8_t j;
+    self = DRL_AGENT_OF_NODE(TOS_NODE_ID);
+    if (self >= DRL_AGENTS)
+      return SUCCESS;
+    scope = scopes[self];
+    recipient = recipients[self];
+    senders = allSenders[self];
+    owned = 0;
+    for (j = 0; j < DRL_AGENTS; j++)
+      if ((edges[self] >> j) & 1)
+        other[owned++] = j;
+    needed = FALSE;
+    for (j = 0; j < DRL_AGENTS; j++)
+      if (j != self && ((scopes[j] >> self) & 1))
+        needed = TRUE;
+    drl_decay_init32(&epsilon, DRL_EPSILON_DECAY32);
+    return SUCCESS;
+  }
+
+  /* This mote's terms at state s for its action a and the others' in `joint`. */
+  int32_t part(uint8_t s, uint8_t a, const uint8_t* joint) {
+    int32_t sum = unary[s][a];
+    uint8_t k;
+    for (k = 0; k < owned; k++)
+      sum += pair[s][k][a][joint[other[k]]];
+    return sum;
+  }
+
+  command uint8_t Learner.choose(uint8_t s) {
+    uint16_t eps = (uint16_t)drl_decay_value(&epsilon, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16);
+    uint16_t r1 = call Random.rand16();
+    uint16_t r2 = call Random.rand16();
+    state = s;
+    action = r1 < eps ? drl_uniform_index(r2, DRL_ACTIONS) : best[self];
+    chosen[self] = action;
+    return action;
+  }
+
+  command uint8_t Learner.greedy(uint8_t s) {
+    return best[self];
+  }
+
+  void missedFrom(uint8_t expected, uint8_t got, uint8_t kind) {
+    uint8_t j;
+    for (j = 0; j < DRL_AGENTS; j++)
+      if (((expected & ~got) >> j) & 1)
+        call Traffic.missed(kind);
+  }
+
+  void shareDelta() {
+    int32_t delta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
+                    - part(state, action, chosen);
+    phase = WAIT_DELTA;
+    if (call Deltas.share(iteration, delta, DRL_ALL_AGENTS & ~(1 << self), DRL_CQL_WAIT_MS * 2) != SUCCESS) {
+      phase = IDLE;
+      signal Learner.learnt(FAIL);
+    }
+  }
+
+  /* Back-substitution, once the motes of the scope have fixed their actions. */
+  void decide() {
+    drl_ve_down_msg_t* m;
+    call Wait.stop();
+    missedFrom(scope, downMask, DRL_KIND_VE_DOWN);
+    best[self] = ve_best_response(scope, br, best);
+    if (needed && !downBusy && (m = call DownSend.getPayload(&downMsg, sizeof(drl_ve_down_msg_t))) != NULL) {
+      m->iteration = iteration;
+      m->best = best[self];
+      m->chosen = action;
+      if (call DownSend.send(AM_BROADCAST_ADDR, &downMsg, sizeof(drl_ve_down_msg_t)) == SUCCESS)
+        downBusy = TRUE;
+    }
+    shareDelta();
+  }
+
+  void waitForScope() {
+    phase = WAIT_DOWN;
+    if ((downMask & scope) == scope)
+      decide();
+    else
+      call Wait.startOneShot(DRL_CQL_WAIT_MS);
+  }
+
+  /* This mote's elimination, with the tables that have come. */
+  void eliminate() {
+    drl_ve_up_msg_t* m;
+    uint8_t n = 0, j;
+    uint16_t k, size;
+    call Wait.stop();
+    missedFrom(senders, inMask, DRL_KIND_VE_UP);
+    for (j = 0; j < DRL_AGENTS; j++)
+      if ((inMask >> j) & 1)
+        in[n++] = in[j];
+    ve_eliminate(self, scope, unary[nextState], (const int16_t(*)[VE_ACTIONS][VE_ACTIONS])pair[nextState],
+                 other, owned, in, n, &out, br);
+    if (recipient == VE_NO_AGENT) {
+      waitForScope();     /* a root: scope is empty, so it decides at once */
+      return;
+    }
+    size = ve_table_size(scope);
+    m = call UpSend.getPayload(&upMsg, sizeof(drl_ve_up_msg_t));
+    if (m != NULL && !upBusy) {
+      m->iteration = iteration;
+      m->scope = scope;
+      for (k = 0; k < size; k++)
+        m->table[k] = out.table[k];
+      upLen = (uint8_t)(offsetof(drl_ve_up_msg_t, table) + 2 * size);
+      if (call UpSend.send(DRL_NODE_OF_AGENT(recipient), &upMsg, upLen) == SUCCESS)
+        upBusy = TRUE;
+    }
+    waitForScope();
+  }
+
+  command error_t Learner.learn(uint32_t it, uint8_t s, int32_t r) {
+    if (phase != IDLE)
+      return EBUSY;
+    iteration = (uint16_t)it;
+    nextState = s;
+    reward = fix_from_int(r, CQL_Q_FRAC);
+    phase = WAIT_UP;
+    if ((inMask & senders) == senders)
+      eliminate();
+    else
+      call Wait.startOneShot(DRL_CQL_WAIT_MS);
+    return SUCCESS;
+  }
+
+  event void Wait.fired() {
+    if (phase == WAIT_UP)
+      eliminate();
+    else if (phase == WAIT_DOWN)
+      decide();
+  }
+
+  /* Tables and actions are kept for the iteration they name: one that comes
+   * for the iteration about to start (a sender a little ahead) is kept too. */
+  bool current(uint16_t it) {
+    return it == iteration && phase != IDLE;
+  }
+
+  bool nextOne(uint16_t it) {
+    return phase == IDLE && it == (uint16_t)(iteration + 1);
+  }
+
+  event message_t* UpReceive.receive(message_t* msg, void* payload, uint8_t len) {
+    drl_ve_up_msg_t* p = payload;
+    am_addr_t src = call AMPacket.source(msg);
+    uint8_t j, bit;
+    uint16_t k, size;
+    call Traffic.received(DRL_KIND_VE_UP, len);
+    if (!DRL_NODE_IS_AGENT(src) || len < offsetof(drl_ve_up_msg_t, table))
+      return msg;
+    j = DRL_AGENT_OF_NODE(src);
+    bit = 1 << j;
+    if (!(senders & bit))
+      return msg;
+    if (!(current(p->iteration) && phase == WAIT_UP) && !nextOne(p->iteration)) {
+      call Traffic.late(DRL_KIND_VE_UP);
+      return msg;
+    }
+    if (inMask & bit) {
+      call Traffic.duplicate(DRL_KIND_VE_UP);
+      return msg;
+    }
+    size = ve_table_size(p->scope);
+    if (size > DRL_VE_MAX_TABLE || len != offsetof(drl_ve_up_msg_t, table) + 2 * size)
+      return msg;
+    in[j].scope = p->scope;
+    for (k = 0; k < size; k++)
+      in[j].table[k] = p->table[k];
+    inMask |= bit;
+    if (phase == WAIT_UP && (inMask & senders) == senders)
+      eliminate();
+    return msg;
+  }
+
+  event message_t* DownReceive.receive(message_t* msg, void* payload, uint8_t len) {
+    drl_ve_down_msg_t* p = payload;
+    am_addr_t src = call AMPacket.source(msg);
+    uint8_t j, bit;
+    call Traffic.received(DRL_KIND_VE_DOWN, len);
+    if (!DRL_NODE_IS_AGENT(src) || len != sizeof(drl_ve_down_msg_t))
+      return msg;
+    j = DRL_AGENT_OF_NODE(src);
+    bit = 1 << j;
+    if (!(scope & bit))
+      return msg;       /* not an action this mote's terms depend on */
+    if (!current(p->iteration) || phase == WAIT_DELTA) {
+      call Traffic.late(DRL_KIND_VE_DOWN);
+      return msg;
+    }
+    if (downMask & bit) {
+      call Traffic.duplicate(DRL_KIND_VE_DOWN);
+      return msg;
+    }
+    best[j] = p->best < DRL_ACTIONS ? p->best : 0;
+    chosen[j] = p->chosen < DRL_ACTIONS ? p->chosen : 0;
+    downMask |= bit;
+    if (phase == WAIT_DOWN && (downMask & scope) == scope)
+      decide();
+    return msg;
+  }
+
+  event void UpSend.sendDone(message_t* m, error_t err) {
+    upBusy = FALSE;
+    if (err == SUCCESS)
+      call Traffic.sent(DRL_KIND_VE_UP, upLen);
+  }
+
+  event void DownSend.sendDone(message_t* m, error_t err) {
+    downBusy = FALSE;
+    if (err == SUCCESS)
+      call Traffic.sent(DRL_KIND_VE_DOWN, sizeof(drl_ve_down_msg_t));
+  }
+
+  event void Deltas.done(uint16_t it, const int32_t* values, uint8_t received) {
+    uint8_t j, k;
+    uint8_t all = DRL_ALL_AGENTS & ~(1 << self);
+    int32_t delta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
+                    - part(state, action, chosen);
+    int16_t step;
+    phase = IDLE;
+    inMask = 0;
+    downMask = 0;
+    if ((received & all) == all) {
+      for (j = 0; j < DRL_AGENTS; j++)
+        if (j != self)
+          delta = fix_add32_sat(delta, values[j]);
+      step = fix_sat16(fix_rshift_round(delta, DRL_CQL_ALPHA_SHIFT));
+      unary[state][action] = fix_sat16((int32_t)unary[state][action] + step);
+      for (k = 0; k < owned; k++) {
+        int16_t* w = &pair[state][k][action][chosen[other[k]]];
+        *w = fix_sat16((int32_t)*w + step);
+      }
+    }
+    drl_decay_step(&epsilon);
+    signal Learner.learnt(SUCCESS);
+  }
+}

@@ -1,0 +1,26 @@
+#include "Drl.h"
+#include "DrlMessages.h"
+
+/* DRL=cql. */
+configuration LearnerC {
+  provides interface Learner;
+}
+implementation {
+  components CQLP, RandomC, MainC, TrafficC;
+  components new AMSenderC(AM_DRL_VE_UP) as UpSender, new AMReceiverC(AM_DRL_VE_UP) as UpReceiver;
+  components new AMSenderC(AM_DRL_VE_DOWN) as DownSender, new AMReceiverC(AM_DRL_VE_DOWN) as DownReceiver;
+  components new ExchangeC(AM_DRL_DELTA, DRL_KIND_DELTA) as Deltas;
+  components new TimerMilliC() as Wait;
+
+  Learner = CQLP;
+  CQLP.UpSend -> UpSender;
+  CQLP.UpReceive -> UpReceiver;
+  CQLP.DownSend -> DownSender;
+  CQLP.DownReceive -> DownReceiver;
+  CQLP.AMPacket -> UpSender;
+  CQLP.Deltas -> Deltas;
+  CQLP.Wait -> Wait;
+  CQLP.Traffic -> TrafficC;
+  CQLP.Random -> RandomC;
+  MainC.SoftwareInit -> CQLP;
+}
