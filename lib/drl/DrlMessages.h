@@ -38,6 +38,22 @@ typedef nx_struct drl_ve_down_msg {
   nx_uint8_t chosen;
 } drl_ve_down_msg_t;
 
+/* To the centralized learner: a mote's new state and local reward. */
+typedef nx_struct drl_report_msg {
+  nx_uint16_t iteration;
+  nx_uint8_t state;
+  nx_int32_t reward;
+} drl_report_msg_t;
+
+/* From the centralized learner: the joint action to play in `iteration` and
+ * the greedy joint action, as joint indices (agent i's action is digit i in
+ * base DRL_ACTIONS, agent 0 least significant). */
+typedef nx_struct drl_joint_msg {
+  nx_uint16_t iteration;
+  nx_uint16_t chosen;
+  nx_uint16_t greedy;
+} drl_joint_msg_t;
+
 typedef nx_struct drl_scalar_msg {
   nx_uint16_t iteration;
   nx_int32_t value;
