@@ -6,16 +6,8 @@
  * one lightgrid_status and then one lightgrid_traffic per message kind of its
  * learner. scripts/lightgrid decodes them with nescc-mig from these structs. */
 
-#include "Drl.h"
-
-/* The iteration period: the learner's own (DRL_PERIOD_MS) if it needs longer. */
-#ifndef LIGHTGRID_PERIOD_MS
-#ifdef DRL_PERIOD_MS
-#define LIGHTGRID_PERIOD_MS DRL_PERIOD_MS
-#else
-#define LIGHTGRID_PERIOD_MS 250
-#endif
-#endif
+/* (The iteration period, LIGHTGRID_PERIOD_MS, is set in LightGridP.nc: it
+ * depends on the learner.) */
 #ifndef LIGHTGRID_REPORT_EVERY
 #define LIGHTGRID_REPORT_EVERY 1000
 #endif

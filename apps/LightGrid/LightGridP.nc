@@ -1,6 +1,15 @@
 #include "LightGrid.h"
 #include "Drl.h"
 
+/* The iteration period: the learner's own (DRL_PERIOD_MS) if it needs longer. */
+#ifndef LIGHTGRID_PERIOD_MS
+#ifdef DRL_PERIOD_MS
+#define LIGHTGRID_PERIOD_MS DRL_PERIOD_MS
+#else
+#define LIGHTGRID_PERIOD_MS 250
+#endif
+#endif
+
 /* One mote of the light grid. Every LIGHTGRID_PERIOD_MS: choose a level,
  * light the lamp (the LEDs show it), and hand the room's answer to the
  * learner. A node that is not a mote of the setting (node 0 is the room's)

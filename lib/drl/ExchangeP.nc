@@ -56,7 +56,7 @@ implementation {
       for (i = 0; i < DRL_AGENTS; i++)
         if ((earlyMask >> i) & 1)
           values[i] = earlyValues[i];
-      received = earlyMask;
+      received = earlyMask & expect;
     }
     early = FALSE;
     earlyMask = 0;
@@ -90,7 +90,7 @@ implementation {
       return m;
     agent = DRL_AGENT_OF_NODE(src);
     bit = 1 << agent;
-    if (!(expect & bit))
+    if (started && !(expect & bit))
       return m;       /* overheard from a mote this one does not listen to */
     it = p->iteration;
     if (open && it == iteration) {
@@ -114,7 +114,7 @@ implementation {
       }
       earlyValues[agent] = p->value;
       earlyMask |= bit;
-    } else {
+    } else if (started) {
       call Traffic.late(KIND);
     }
     return m;

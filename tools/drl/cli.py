@@ -140,7 +140,7 @@ def cmd_run(args):
             for env in args.environment:
                 for rho in (args.rho if env != "deterministic" else args.rho[:1]):
                     groups.append([experiment.params(a, setting, env, rho, args.iterations, args.seed + k,
-                                                     args.channel) for k in range(args.runs)])
+                                                     args.channel, args.loss) for k in range(args.runs)])
     runs = [p for g in groups for p in g]
     results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
                              progress=sys.stderr.isatty() and not args.quiet)
@@ -299,6 +299,8 @@ def parser():
     r.add_argument("--seed", type=non_negative_int, default=1)
     r.add_argument("--channel", choices=experiment.CHANNELS, default="ideal",
                    help="ideal channel or the packet-level radio")
+    r.add_argument("--loss", type=probability, default=0.0,
+                   help="loss probability of every radio link (needs --channel radio)")
     r.add_argument("--out", "-o", default=os.path.join(paths.ROOT, "results"),
                    help="directory for result files (default: results/)")
     r.add_argument("--jobs", "-j", type=positive(int), default=os.cpu_count() or 1,

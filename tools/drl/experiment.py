@@ -91,18 +91,22 @@ def serial_reports(data, status_cls, traffic_cls):
 
 def run_name(p):
     rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
-    return "%s-%s-%s%s-%s-seed%d" % (p["algorithm"], setting_label(p["setting"]), p["environment"],
-                                    rho, p["channel"], p["seed"])
+    loss = "-loss%g" % p["loss"] if p.get("loss") else ""
+    return "%s-%s-%s%s-%s%s-seed%d" % (p["algorithm"], setting_label(p["setting"]), p["environment"],
+                                      rho, p["channel"], loss, p["seed"])
 
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
-           channel="ideal"):
+           channel="ideal", loss=0.0):
     if environment not in ENVIRONMENTS:
         raise ExperimentError("environment '%s' is not one of %s" % (environment, ", ".join(ENVIRONMENTS)))
     if channel not in CHANNELS:
         raise ExperimentError("channel '%s' is not one of %s" % (channel, ", ".join(CHANNELS)))
+    if loss and channel != "radio":
+        raise ExperimentError("link loss needs the packet-level radio (--channel radio)")
     return {"algorithm": algorithm, "setting": str(setting), "environment": environment,
-            "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel}
+            "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel,
+            "loss": float(loss)}
 
 
 def run(p, snapshots=()):
@@ -112,7 +116,8 @@ def run(p, snapshots=()):
     with tempfile.TemporaryDirectory() as tmp:
         res = simrun.batch(sim_dir, setting=setting_file(p["setting"]), environment=p["environment"],
                            rho=p["rho"], iterations=p["iterations"], seed=p["seed"],
-                           channel=p["channel"], boot_spread=BOOT_SPREAD, window=WINDOW,
+                           channel=p["channel"], loss=p.get("loss") or None,
+                           boot_spread=BOOT_SPREAD, window=WINDOW,
                            serial_dir=tmp, per_mote=True,
                            snapshot=",".join(str(t) for t in snapshots) or None)
         motes = len(res.get("room mote", []))

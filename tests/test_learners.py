@@ -1,0 +1,98 @@
+"""Every learner in the light grid: the messages per iteration its header
+documents, on an ideal channel; under 20% link loss it neither crashes nor
+stalls, and its counters say what was lost."""
+
+import os
+import re
+
+import pytest
+
+from conftest import ROOT
+from drl import experiment, room
+
+LEARNERS = ["il", "gr", "dr", "dvf", "optdrl", "fmq", "fmqb", "cql", "wolf", "central"]
+SETTING = "2"
+
+
+def ve_plan(sim_dir):
+    """The CQL plan of the build (its generated VePlan.h), as lists by agent."""
+    text = open(os.path.join(os.path.dirname(sim_dir), "gen", "VePlan.h")).read()
+    def field(name):
+        m = re.search(r"#define DRL_VE_%s \{([^}]*)\}" % name, text)
+        return [int(x, 0) for x in m.group(1).split(",")]
+    return field("SCOPE"), field("RECIPIENT")
+
+
+def documented(learner, setting, sim_dir):
+    """Messages per iteration by kind, as each learner's LearnerConfig.h states them."""
+    s = room.load_setting(experiment.setting_file(setting))
+    n = s.motes
+    with_neighbours = sum(1 for i in range(n) if s.neighbours(i))
+    if learner in ("il", "wolf"):
+        return {}
+    if learner in ("gr", "optdrl", "fmq", "fmqb"):
+        return {"reward": n}
+    if learner == "dr":
+        return {"reward": with_neighbours}
+    if learner == "dvf":
+        return {"value": with_neighbours}
+    if learner == "central":
+        return {"report": n - 1, "joint": 1}
+    if learner == "cql":
+        scope, recipient = ve_plan(sim_dir)
+        in_some_scope = sum(1 for i in range(n) if any(scope[j] >> i & 1 for j in range(n) if j != i))
+        return {"ve_up": sum(1 for r in recipient if r != 0xFF), "ve_down": in_some_scope, "delta": n}
+    raise AssertionError(learner)
+
+
+def kind_names(learner):
+    """Kind number -> name, from the learner's LearnerConfig.h (DRL_KIND_<NAME> k)."""
+    text = open(os.path.join(ROOT, "lib", "drl", learner, "LearnerConfig.h")).read()
+    text += open(os.path.join(ROOT, "lib", "drl", "FMQConfig.h")).read() if learner.startswith("fmq") else ""
+    return {int(k): name.lower() for name, k in re.findall(r"#define DRL_KIND_(\w+) (\d+)", text)}
+
+
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_messages_per_iteration_are_as_documented(learner):
+    iterations = 1000
+    r = experiment.run(experiment.params(learner, SETTING, iterations=iterations, seed=4, channel="ideal"))
+    sim_dir = experiment.build(learner, SETTING)
+    expected = documented(learner, SETTING, sim_dir)
+    names = kind_names(learner)
+    sent = {names[k["kind"]]: k["sent"] for k in r["messages"]["by_kind"]}
+    assert {k: v for k, v in sent.items() if v} == {k: v * iterations for k, v in expected.items() if v}
+    assert r["messages"]["per_iteration"] == sum(expected.values())
+    for k in r["messages"]["by_kind"]:
+        assert k["missed"] == k["late"] == k["duplicate"] == 0, k
+    assert all(m["final_report"]["overruns"] == 0 for m in r["motes"])
+
+
+@pytest.fixture(scope="module")
+def lossy_runs():
+    return {a: experiment.run(experiment.params(a, SETTING, iterations=1500, seed=9, channel="radio", loss=0.2))
+            for a in LEARNERS}
+
+
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_twenty_percent_loss_neither_crashes_nor_stalls(lossy_runs, learner):
+    r = lossy_runs[learner]
+    assert r["iterations_run"] == 1500
+    for m in r["motes"]:
+        assert m["final_report"]["iteration"] == m["room"]["observations"] == 1500
+        assert m["final_report"]["flags"] & 2
+    lost = sum(m["radio"]["rx_lost"] for m in r["motes"])
+    missed = sum(k["missed"] for k in r["messages"]["by_kind"])
+    if documented(learner, SETTING, experiment.build(learner, SETTING)):
+        assert lost > 0 and missed > 0, (lost, missed)
+    else:
+        assert missed == 0
+
+
+@pytest.mark.parametrize("learner", ["gr", "optdrl", "fmq"])
+def test_a_lost_reward_is_counted_as_missed(lossy_runs, learner):
+    # Everyone waits for everyone's reward, so every reward frame lost at a
+    # mote is one the mote missed.
+    r = lossy_runs[learner]
+    lost = sum(m["radio"]["rx_lost"] for m in r["motes"])
+    missed = sum(k["missed"] for k in r["messages"]["by_kind"])
+    assert missed == lost
