@@ -1,0 +1,85 @@
+"""Every learner's Q-tables and weights stay inside the fixed-point range
+(never at the saturation bounds +-32767) over 60,000 iterations of every
+setting and environment. The tables are read from the simulator's memory
+every 6,000 iterations."""
+
+import concurrent.futures
+import ctypes
+import glob
+import os
+import subprocess
+
+import pytest
+
+from conftest import ROOT
+from drl import experiment
+
+SETTINGS = sorted(os.path.basename(p)[len("setting"):-len(".conf")]
+                  for p in glob.glob(os.path.join(ROOT, "lib", "lightgrid", "settings", "setting*.conf")))
+LEARNERS = ["il", "gr", "dr", "dvf", "optdrl", "fmq", "fmqb", "cql", "wolf", "central"]
+ENVIRONMENTS = ["deterministic", "partial", "full"]
+# The int16 tables of each learner, by (component, variable); FMQ's maxR uses
+# -32768 for "nothing seen yet".
+TABLES = {
+    "il": ["QTableC__0__q"], "gr": ["QTableC__0__q"], "dr": ["QTableC__0__q"], "dvf": ["QTableC__0__q"],
+    "optdrl": ["OptDRLP__q"], "fmq": ["FMQP__0__q", "FMQP__0__maxR"], "fmqb": ["FMQP__0__q", "FMQP__0__maxR"],
+    "cql": ["CQLP__unary", "CQLP__pair"], "wolf": ["WoLFP__q"], "central": ["CentralP__q"],
+}
+ITERATIONS = 60000
+CHECKS = 10
+SIM_MAX_MOTES = 16      # apps/LightGrid/Makefile
+
+
+@pytest.fixture(scope="module")
+def builds():
+    cases = [(a, s) for a in LEARNERS for s in SETTINGS]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        dirs = list(pool.map(lambda c: experiment.build(*c), cases))
+    return dict(zip(cases, dirs))
+
+
+def symbol_sizes(lib_path):
+    out = subprocess.run(["nm", "-S", lib_path], capture_output=True, text=True, check=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4:
+            sizes[parts[3]] = int(parts[1], 16)
+    return sizes
+
+
+def extremes(sim_dir, learner, setting, environment):
+    import TOSSIM
+    t = TOSSIM.Tossim([], app=sim_dir, motes=6)
+    sizes = symbol_sizes(os.path.join(sim_dir, "libtossim-app.so"))
+    t.randomSeed(7)
+    for i in range(6):
+        for j in range(6):
+            if i != j:
+                t.radio().add(i, j, 0.0)
+    t.room().configure(experiment.setting_file(setting), environment, 0.2, seed=7, iterations=ITERATIONS)
+    for k in range(1, 6):
+        t.getNode(k).bootAtTime(int(t.ticksPerSecond() * 0.001 * k))
+    period = 0.5 if learner in ("cql", "central") else 0.25
+    lo, hi = 0, 0
+    for _ in range(CHECKS):
+        t.runFor(ITERATIONS * period / CHECKS)
+        for name in TABLES[learner]:
+            per_mote = sizes[name] // SIM_MAX_MOTES // 2
+            values = (ctypes.c_int16 * (per_mote * SIM_MAX_MOTES)).in_dll(t._lib, name)
+            for mote in range(1, 6):
+                row = [v for v in values[mote * per_mote:(mote + 1) * per_mote] if v != -32768]
+                lo, hi = min([lo] + row), max([hi] + row)
+    t.runFor(5)
+    assert t.room().stats()["iterations"] == ITERATIONS
+    return lo, hi
+
+
+@pytest.mark.parametrize("learner", LEARNERS)
+def test_tables_stay_inside_the_range(builds, learner):
+    cases = [(s, e) for s in SETTINGS for e in ENVIRONMENTS]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        found = list(pool.map(lambda c: extremes(builds[(learner, c[0])], learner, *c), cases))
+    for (setting, environment), (lo, hi) in zip(cases, found):
+        assert -32767 < lo and hi < 32767, (learner, setting, environment, lo, hi)
+        assert hi > 0 or lo < 0, (learner, setting, environment)    # the tables did learn something
