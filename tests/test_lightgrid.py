@@ -200,3 +200,32 @@ def test_python_api_runs_the_room():
         assert t.getNode(k).getVariable("LightGridP.completed").getData() == 400
         assert t.getNode(k).getVariable("LightGridP.rewardTotal").getData() == t.room().mote(k)["reward_sum"]
     assert t.getNode(0).getVariable("LightGridP.completed").getData() == 0   # the room's node
+
+
+def test_report_tables_the_summaries(tmp_path):
+    done = run([LIGHTGRID, "run", "-a", "il,gr", "--runs", "2", "--iterations", "500", "--quiet",
+                "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    png = tmp_path / "curves.png"
+    done = run([LIGHTGRID, "report", "--out", str(tmp_path), "--png", str(png)])
+    assert done.returncode == 0, done.stderr
+    lines = [l for l in done.stdout.splitlines() if l.startswith("| il ") or l.startswith("| gr ")]
+    assert len(lines) == 2
+    il = [c.strip() for c in lines[0].strip("|").split("|")]
+    assert il[:3] == ["il", "2", "2"]
+    assert il[5] == "0.00" and il[8] == "27"          # no messages; 18 B of Q-table and 9 visit counts
+    gr = [c.strip() for c in lines[1].strip("|").split("|")]
+    assert gr[5] == "5.00"
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    done = run([LIGHTGRID, "report", "--out", str(tmp_path), "--format", "csv"])
+    assert done.stdout.splitlines()[0].startswith("algorithm,setting,environment")
+
+
+def test_report_without_runs_says_so(tmp_path):
+    done = run([LIGHTGRID, "report", "--out", str(tmp_path)])
+    assert done.returncode == 2 and "no summary files" in done.stderr
+
+
+def test_loss_needs_the_radio(tmp_path):
+    done = run([LIGHTGRID, "run", "--loss", "0.2", "--out", str(tmp_path)])
+    assert done.returncode == 2 and "needs the packet-level radio" in done.stderr

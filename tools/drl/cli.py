@@ -6,7 +6,7 @@ import os
 import sys
 import tempfile
 
-from . import bench, dump, experiment, paths, room, runner, simrun, topology, watch
+from . import bench, dump, experiment, paths, report, room, runner, simrun, topology, watch
 
 RADIO_COUNTER = "tests/RadioCounter"
 REPORT = (os.path.join(paths.ROOT, "apps", "tests", "RadioCounter", "RadioCounter.h"), "radio_count_report")
@@ -212,6 +212,15 @@ def cmd_watch(args):
         watch.draw_text(setting, result, sys.stdout)
 
 
+def cmd_report(args):
+    summaries = report.load_summaries(args.out)
+    table = report.rows(summaries)
+    (report.csv if args.format == "csv" else report.markdown)(table, sys.stdout)
+    if args.png:
+        report.convergence_plot(summaries, args.png)
+        print("wrote %s" % args.png, file=sys.stderr)
+
+
 def cmd_bench(args):
     if args.case in ("all", "lightgrid"):
         bench.lightgrid()
@@ -322,6 +331,13 @@ def parser():
                    help="iterations to draw, comma-separated (default: a few from first to last)")
     w.add_argument("--png", help="draw into this PNG file instead of the terminal")
     w.set_defaults(func=cmd_watch)
+
+    t = sub.add_parser("report", help="tables (markdown or CSV) and a convergence plot from run summaries")
+    t.add_argument("--out", "-o", default=os.path.join(paths.ROOT, "results"),
+                   help="the directory `lightgrid run` wrote to (default: results/)")
+    t.add_argument("--format", choices=("markdown", "csv"), default="markdown")
+    t.add_argument("--png", help="also draw the runs converged against iterations into this PNG")
+    t.set_defaults(func=cmd_report)
 
     b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes")
     b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter"), default="all")
