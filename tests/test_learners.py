@@ -96,3 +96,23 @@ def test_a_lost_reward_is_counted_as_missed(lossy_runs, learner):
     lost = sum(m["radio"]["rx_lost"] for m in r["motes"])
     missed = sum(k["missed"] for k in r["messages"]["by_kind"])
     assert missed == lost
+
+
+def _avr_preprocess(learner, setting):
+    sim_dir = experiment.build(learner, setting)
+    gen = os.path.join(os.path.dirname(sim_dir), "gen")
+    cmd = ["avr-gcc", "-mmcu=atmega128", "-E", "-o", os.devnull, "-x", "c",
+           "-I" + os.path.join(ROOT, "lib", "drl"), "-I" + os.path.join(ROOT, "lib", "drl", learner),
+           "-I" + os.path.join(ROOT, "lib", "drl", "ve"), "-I" + os.path.join(ROOT, "apps", "LightGrid"),
+           "-I" + gen, os.path.join(ROOT, "lib", "drl", "Drl.h")]
+    import subprocess
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def test_the_centralized_learner_says_it_does_not_fit_a_mica2():
+    done = _avr_preprocess("central", SETTING)
+    assert done.returncode != 0
+    assert "far more than a Mica2's 4 KB of RAM" in done.stderr
+    # Two agents (a matrix game) fit: 243 bytes.
+    assert _avr_preprocess("central", os.path.join(ROOT, "lib", "games", "climbing.game")).returncode == 0
+    assert _avr_preprocess("il", SETTING).returncode == 0

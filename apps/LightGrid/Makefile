@@ -28,6 +28,12 @@ endif
 # DEFINES="-DDRL_GAMMA16=0"), so that builds of different cases live side by side.
 DEFINES ?=
 BUILD_TAG := $(if $(strip $(DEFINES)),-$(shell echo '$(strip $(DEFINES))' | md5sum | cut -c1-8))
+# The Mica2 image needs the CC1000 radio stack and the room node's client
+# (RoomC), neither written yet; the simulator runs every learner meanwhile.
+ifneq ($(filter mica2,$(MAKECMDGOALS)),)
+$(error LightGrid does not build for the Mica2 yet: its CC1000 radio stack and the room-node client (RoomC) are still to come; build it for the simulator with 'make sim DRL=$(DRL)')
+endif
+
 BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(BUILD_TAG)
 GEN_DIR := $(BUILDDIR)/gen
 ifeq ($(suffix $(SETTING_FILE)),.game)
