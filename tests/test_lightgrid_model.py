@@ -7,6 +7,7 @@ a small independent Python model of the room."""
 import itertools
 import math
 import os
+import shutil
 import subprocess
 from fractions import Fraction
 
@@ -213,6 +214,24 @@ def test_optimal_set_and_bounds_match_enumeration(n):
     assert t.s.reward_bounds() == (min(locals_), max(locals_), min(t.R.values()), max(t.R.values()))
 
 
+def test_optimal_set_reports_the_full_count_when_cut_short():
+    import ctypes
+    s = room.load_setting(2)
+    indices = (ctypes.c_uint32 * 1)()
+    best = ctypes.c_int32()
+    n = room._lib.lg_optimal_set(ctypes.byref(s._c), indices, 1, ctypes.byref(best))
+    assert (n, best.value, indices[0]) == (2, 2340, s.joint_index("02222"))
+
+
+def test_bad_joint_actions_are_refused():
+    s = room.load_setting(2)
+    for bad in ("0222", "022223", "02232", [0, 1, 2, 3, 0], [0] * 4):
+        with pytest.raises(ValueError):
+            s.evaluate(bad)
+    with pytest.raises(ValueError):
+        s.joint_levels(243)
+
+
 @pytest.mark.parametrize("n", SETTINGS)
 def test_neighbours_are_the_overlapping_level2_squares(n):
     s = room.load_setting(n)
@@ -292,6 +311,17 @@ def test_setting_headers_state_their_numbers():
         assert "runner-up %d" % t.runner_up in head
         for o in t.optima:
             assert o in head
+
+
+def test_design_tool_describes_the_settings(capsys):
+    from drl import design_settings
+    assert design_settings.main(["describe", "3", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "R* = 2880, optimal set {01102, 22220}" in out
+    assert "their 30 mixtures average -720.0 (below the mean)" in out
+    assert "best 11110 (R = 3480" in out
+    assert design_settings.main(["sweep", "2", "cost.2", "900", "930", "15"]) == 0
+    assert "cost.2 = 915    R* = 2340   {02222, 11122}" in capsys.readouterr().out
 
 
 # ---- environments --------------------------------------------------------
@@ -466,7 +496,7 @@ def test_generator_refuses_a_broken_setting(tmp_path):
 
 
 def test_library_compiles_for_avr():
-    if subprocess.run(["which", "avr-gcc"], capture_output=True).returncode != 0:
+    if not shutil.which("avr-gcc"):
         pytest.skip("avr-gcc not installed")
     done = subprocess.run(["make", "-s", "-C", room.LIB_DIR, "avr-check"], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr

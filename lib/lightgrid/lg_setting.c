@@ -125,8 +125,9 @@ static int is_digit(char c)
   return c >= '0' && c <= '9';
 }
 
-/* An optional sign and at most 9 digits, from *text up to a space or the
- * end; *text moves past it. 0 ok, -1 not an integer. */
+/* An optional sign and digits, from *text up to a space or the end; *text
+ * moves past it. A value of 10 digits or more is kept as +-(10^9 + 1), which
+ * every range check refuses. 0 ok, -1 not an integer. */
 static int scan_int(const char **text, long *out)
 {
   const char *t = *text;
@@ -135,9 +136,12 @@ static int scan_int(const char **text, long *out)
   if (*t == '+' || *t == '-')
     neg = *t++ == '-';
   while (is_digit(*t)) {
-    if (++digits > 9)
-      return -1;
-    v = v * 10 + (*t++ - '0');
+    digits++;
+    if (v <= 99999999L)                 /* no overflow even with a 32-bit long */
+      v = v * 10 + (*t - '0');
+    else
+      v = 1000000001L;
+    t++;
   }
   if (digits == 0 || (*t != '\0' && !is_space(*t)))
     return -1;
