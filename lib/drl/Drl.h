@@ -81,6 +81,10 @@
 #define DRL_VALUE_BOUND(rmax) \
   ((int32_t)(((int64_t)(rmax) * 65536 + (65535 - DRL_GAMMA16)) / (65536 - DRL_GAMMA16)))
 #define DRL_ABS(x) ((x) < 0 ? -(x) : (x))
+/* b^e for small whole constants (e <= 8). */
+#define DRL_POW(b, e) ((e) >= 8 ? (b)*(b)*(b)*(b)*(b)*(b)*(b)*(b) : (e) == 7 ? (b)*(b)*(b)*(b)*(b)*(b)*(b) : \
+  (e) == 6 ? (b)*(b)*(b)*(b)*(b)*(b) : (e) == 5 ? (b)*(b)*(b)*(b)*(b) : (e) == 4 ? (b)*(b)*(b)*(b) : \
+  (e) == 3 ? (b)*(b)*(b) : (e) == 2 ? (b)*(b) : (e) == 1 ? (b) : 1)
 #define DRL_ABS_MAX(a, b) (DRL_ABS(a) > DRL_ABS(b) ? DRL_ABS(a) : DRL_ABS(b))
 /* The most fractional bits F (from -8 to 14) that keep values within
  * +-bound inside int16: bound * 2^F <= 32767. */
