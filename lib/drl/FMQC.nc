@@ -7,11 +7,7 @@ generic configuration FMQC(uint8_t ON_TARGET) {
 implementation {
   components new FMQP(ON_TARGET, FMQ_Q_FRAC) as F, MainC;
   components new BoltzmannP(FMQ_Q_FRAC, DRL_FMQ_MAX_TEMP + 1, 1, DRL_FMQ_DECAY32) as Policy, RandomC;
-#if DRL_REWARD == DRL_REWARD_GLOBAL
-  components GlobalRewardC as Reward;
-#else
-  components LocalRewardC as Reward;
-#endif
+  components RewardC as Reward;
   Learner = F;
   F.Exploration -> Policy;
   F.RewardSource -> Reward;

@@ -17,7 +17,7 @@
 #define DRL_FMQ_C 10
 #endif
 #ifndef DRL_FMQ_MAX_TEMP
-#define DRL_FMQ_MAX_TEMP (16UL * FMQ_REWARD_BOUND)
+#define DRL_FMQ_MAX_TEMP (16UL * DRL_REWARD_BOUND)
 #endif
 /* round(2^32 e^-s) to second order in s (the third-order term is below
  * 2^32 x 4e-8, under 200 of 2^32). */
@@ -41,15 +41,8 @@
 #ifndef DRL_REWARD
 #define DRL_REWARD DRL_REWARD_GLOBAL
 #endif
-#if DRL_REWARD == DRL_REWARD_GLOBAL
-#define DRL_MESSAGE_KINDS 1
-#define DRL_KIND_REWARD 0
-#define FMQ_REWARD_BOUND DRL_ABS_MAX(DRL_GLOBAL_REWARD_MIN, DRL_GLOBAL_REWARD_MAX)
-#else
-#define DRL_MESSAGE_KINDS 0
-#define FMQ_REWARD_BOUND DRL_ABS_MAX(DRL_LOCAL_REWARD_MIN, DRL_LOCAL_REWARD_MAX)
-#endif
+#include "RewardChoice.h"
 /* EV = Q + c freq maxR must fit as well as Q. */
-#define FMQ_Q_FRAC DRL_FRAC_FOR((1 + DRL_FMQ_C) * DRL_VALUE_BOUND(FMQ_REWARD_BOUND))
+#define FMQ_Q_FRAC DRL_FRAC_FOR((1 + DRL_FMQ_C) * DRL_VALUE_BOUND(DRL_REWARD_BOUND))
 
 #endif

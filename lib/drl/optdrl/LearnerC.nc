@@ -6,11 +6,7 @@ configuration LearnerC {
 }
 implementation {
   components OptDRLP, RandomC, MainC;
-#if DRL_REWARD == DRL_REWARD_GLOBAL
-  components GlobalRewardC as Reward;
-#else
-  components LocalRewardC as Reward;
-#endif
+  components RewardC as Reward;
   Learner = OptDRLP;
   OptDRLP.RewardSource -> Reward;
   OptDRLP.Random -> RandomC;

@@ -16,9 +16,9 @@ implementation {
 
   /* The lower bound of returns, R_min / (1 - gamma), in value units. */
   int16_t lowerBound() {
-    if (OPT_REWARD_MIN >= 0)
+    if (DRL_REWARD_MIN >= 0)
       return 0;
-    return fix_from_int(-DRL_VALUE_BOUND(-(int32_t)OPT_REWARD_MIN), OPT_Q_FRAC);
+    return fix_from_int(-DRL_VALUE_BOUND(-(int32_t)DRL_REWARD_MIN), OPT_Q_FRAC);
   }
 
   command error_t Init.init() {
