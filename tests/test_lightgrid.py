@@ -44,6 +44,19 @@ def test_il_alone_in_the_room_learns_the_best_level(tmp_path, cost2):
         assert r["converged"] and r["convergence_iteration"] < 4500, (seed, r["convergence_iteration"])
 
 
+def test_il_converges_on_setting_1_in_most_runs(tmp_path):
+    # Measured over 200 runs of 60,000 iterations: all 200 converge on 02222,
+    # median at iteration 21,653, the latest at 55,071.
+    done = run([LIGHTGRID, "run", "-s", "1", "--runs", "10", "--seed", "1000", "--json", "--quiet",
+                "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    s = json.loads(done.stdout)
+    assert s["optimal_joint_actions"] == ["02222"]
+    assert s["converged_fraction"] >= 0.8, s["greedy_joint_actions"]
+    assert s["greedy_joint_actions"].get("02222", 0) >= 8
+    assert s["median_convergence_iteration"] < 50000
+
+
 @pytest.fixture(scope="module")
 def short_run():
     return experiment.run(experiment.params("il", "2", iterations=2500, seed=3))
@@ -100,7 +113,7 @@ def test_same_run_twice_gives_identical_result_files(tmp_path):
         assert (tmp_path / "a" / n).read_bytes() == (tmp_path / "b" / n).read_bytes(), n
 
 
-def test_another_seed_gives_another_run(tmp_path):
+def test_another_seed_gives_another_run():
     a = experiment.run(experiment.params("il", "2", iterations=1500, seed=1))
     b = experiment.run(experiment.params("il", "2", iterations=1500, seed=2))
     assert a["trace_hash"] != b["trace_hash"] or a["motes"] != b["motes"]
