@@ -27,7 +27,7 @@ implementation {
   int16_t pair[DRL_STATES][CQL_MAX_OWNED][DRL_ACTIONS][DRL_ACTIONS];
   uint8_t other[CQL_MAX_OWNED];
   uint8_t owned;
-  uint8_t self, scope, recipient, senders;
+  uint8_t self, scope, recipient, senders, position;
   bool needed;                 /* some other mote's scope holds this one */
 
   uint8_t phase;
@@ -50,6 +50,7 @@ implementation {
     const uint8_t recipients[DRL_AGENTS] = DRL_VE_RECIPIENT;
     const uint8_t allSenders[DRL_AGENTS] = DRL_VE_SENDERS;
     const uint8_t edges[DRL_AGENTS] = DRL_VE_OWNED_EDGES;
+    const uint8_t positions[DRL_AGENTS] = DRL_VE_POSITION;
     uint8_t j;
     self = DRL_AGENT_OF_NODE(TOS_NODE_ID);
     if (self >= DRL_AGENTS)
@@ -57,6 +58,7 @@ implementation {
     scope = scopes[self];
     recipient = recipients[self];
     senders = allSenders[self];
+    position = positions[self];
     owned = 0;
     for (j = 0; j < DRL_AGENTS; j++)
       if ((edges[self] >> j) & 1)
@@ -103,7 +105,7 @@ implementation {
     int32_t delta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
                     - part(state, action, chosen);
     phase = WAIT_DELTA;
-    if (call Deltas.share(iteration, delta, DRL_ALL_AGENTS & ~(1 << self), DRL_CQL_WAIT_MS * 2) != SUCCESS) {
+    if (call Deltas.share(iteration, delta, DRL_ALL_AGENTS & ~(1 << self), DRL_AGENTS * DRL_CQL_HOP_MS) != SUCCESS) {
       phase = IDLE;
       signal Learner.learnt(FAIL);
     }
@@ -130,7 +132,7 @@ implementation {
     if ((downMask & scope) == scope)
       decide();
     else
-      call Wait.startOneShot(DRL_CQL_WAIT_MS);
+      call Wait.startOneShot(2 * (DRL_AGENTS - position) * DRL_CQL_HOP_MS);
   }
 
   /* This mote's elimination, with the tables that have come. */
@@ -173,7 +175,7 @@ implementation {
     if ((inMask & senders) == senders)
       eliminate();
     else
-      call Wait.startOneShot(DRL_CQL_WAIT_MS);
+      call Wait.startOneShot((position + 1) * DRL_CQL_HOP_MS);
     return SUCCESS;
   }
 

@@ -27,11 +27,14 @@
  * Messages per iteration: VE_UP one per mote that is not a root (n minus the
  * number of connected components); VE_DOWN one per mote in some other mote's
  * scope; DELTA one per mote (n). Lost messages: a VE_UP table that has not
- * come within DRL_CQL_WAIT_MS counts as all zeros (the elimination goes on
- * without it); a VE_DOWN not come within DRL_CQL_WAIT_MS is replaced by the
- * last action heard from that mote; if any DELTA is missing the update is
- * skipped this iteration (a partial sum would be a wrong TD error). Every such
- * case is counted as missed.
+ * come in time counts as all zeros (the elimination goes on without it); a
+ * VE_DOWN not come in time is replaced by the last action heard from that
+ * mote; if any DELTA is missing the update is skipped this iteration (a
+ * partial sum would be a wrong TD error). Every such case is counted as
+ * missed. "In time" allows DRL_CQL_HOP_MS per message that must come first:
+ * a mote k-th in the elimination order waits (k + 1) hops for its tables,
+ * 2 (n - k) for the actions of its scope (the rest of the forward pass, then
+ * the backward pass down to it) and n hops for the TD parts.
  *
  * alpha is constant, 2^-DRL_CQL_ALPHA_SHIFT: one update moves every term of
  * the joint action (n + |E| of them) by alpha delta, so Q moves by (n + |E|)
@@ -47,12 +50,12 @@
 #ifndef DRL_CQL_ALPHA_SHIFT
 #define DRL_CQL_ALPHA_SHIFT 5
 #endif
-#ifndef DRL_CQL_WAIT_MS
-#define DRL_CQL_WAIT_MS 120
+#ifndef DRL_CQL_HOP_MS
+#define DRL_CQL_HOP_MS 50
 #endif
-/* The iteration needs three rounds of messages. */
+/* Up to n hops up, n down and a round of n broadcasts. */
 #ifndef DRL_PERIOD_MS
-#define DRL_PERIOD_MS 500
+#define DRL_PERIOD_MS 600
 #endif
 
 /* Messages and tables sized for this setting's plan. */
