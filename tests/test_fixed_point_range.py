@@ -60,7 +60,7 @@ def extremes(sim_dir, learner, setting, environment):
     t.room().configure(experiment.setting_file(setting), environment, 0.2, seed=7, iterations=ITERATIONS)
     for k in range(1, 6):
         t.getNode(k).bootAtTime(int(t.ticksPerSecond() * 0.001 * k))
-    period = {"cql": 0.6, "central": 0.5}.get(learner, 0.25)
+    period = {"cql": 0.85, "central": 0.5}.get(learner, 0.25)
     lo, hi = 0, 0
     for _ in range(CHECKS):
         t.runFor(ITERATIONS * period / CHECKS)

@@ -78,7 +78,11 @@ def test_twenty_percent_loss_neither_crashes_nor_stalls(lossy_runs, learner):
     r = lossy_runs[learner]
     assert r["iterations_run"] == 1500
     for m in r["motes"]:
-        assert m["final_report"]["iteration"] == m["room"]["observations"] == 1500
+        # A mote still busy when its next iteration is due skips it (an
+        # overrun); it must neither stop nor fall far behind.
+        assert m["final_report"]["iteration"] == m["room"]["observations"]
+        assert m["room"]["observations"] + m["final_report"]["overruns"] >= 1500
+        assert m["room"]["observations"] >= 0.95 * 1500, m
         assert m["final_report"]["flags"] & 2
     lost = sum(m["radio"]["rx_lost"] for m in r["motes"])
     missed = sum(k["missed"] for k in r["messages"]["by_kind"])

@@ -53,9 +53,10 @@
 #ifndef DRL_CQL_HOP_MS
 #define DRL_CQL_HOP_MS 50
 #endif
-/* Up to n hops up, n down and a round of n broadcasts. */
+/* The longest wait of all (a mote first in the order that loses messages):
+ * 1 + 2n + n hops, and a hop to spare: 850 ms for five motes. */
 #ifndef DRL_PERIOD_MS
-#define DRL_PERIOD_MS 600
+#define DRL_PERIOD_MS ((3 * DRL_AGENTS + 2) * DRL_CQL_HOP_MS)
 #endif
 
 /* Messages and tables sized for this setting's plan. */
