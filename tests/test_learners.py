@@ -46,9 +46,14 @@ def documented(learner, setting, sim_dir):
 
 
 def kind_names(learner):
-    """Kind number -> name, from the learner's LearnerConfig.h (DRL_KIND_<NAME> k)."""
-    text = open(os.path.join(ROOT, "lib", "drl", learner, "LearnerConfig.h")).read()
-    text += open(os.path.join(ROOT, "lib", "drl", "FMQConfig.h")).read() if learner.startswith("fmq") else ""
+    """Kind number -> name, from the learner's LearnerConfig.h and the lib/drl
+    headers it includes (DRL_KIND_<NAME> k)."""
+    drl = os.path.join(ROOT, "lib", "drl")
+    text = open(os.path.join(drl, learner, "LearnerConfig.h")).read()
+    for _ in range(2):
+        for header in re.findall(r'#include "(\w+\.h)"', text):
+            if os.path.isfile(os.path.join(drl, header)):
+                text += open(os.path.join(drl, header)).read()
     return {int(k): name.lower() for name, k in re.findall(r"#define DRL_KIND_(\w+) (\d+)", text)}
 
 
