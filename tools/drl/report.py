@@ -87,15 +87,15 @@ def convergence_plot(summaries, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     settings = sorted({str(s["setting"]) for s in summaries})
+    one_environment = len({(s["environment"], s.get("rho")) for s in summaries}) == 1
     fig, axes = plt.subplots(1, len(settings), figsize=(4.5 * len(settings), 3.6), squeeze=False)
     for ax, setting in zip(axes[0], settings):
-        for s in sorted(summaries, key=_key):
-            if str(s["setting"]) != setting:
-                continue
+        mine = [s for s in sorted(summaries, key=_key) if str(s["setting"]) == setting]
+        for s in mine:
             xs = [0] + [p[0] for p in s["convergence_curve"]]
             ys = [0] + [100 * p[1] for p in s["convergence_curve"]]
-            ax.plot(xs, ys, label="%s (%s)" % (s["algorithm"], s["environment"][:4]))
-        ax.set_title(s["setting_name"] if setting.isdigit() else setting, fontsize=10)
+            ax.plot(xs, ys, label=s["algorithm"] if one_environment else "%s (%s)" % (s["algorithm"], s["environment"]))
+        ax.set_title(mine[0]["setting_name"], fontsize=10)
         ax.set_xlabel("iteration")
         ax.set_ylabel("runs converged (%)")
         ax.set_ylim(-2, 102)
