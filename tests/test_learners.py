@@ -57,12 +57,15 @@ def kind_names(learner):
     return {int(k): name.lower() for name, k in re.findall(r"#define DRL_KIND_(\w+) (\d+)", text)}
 
 
+# Setting 2's graph has two lone motes and a path; Setting 4's is a wheel,
+# whose VE messages span three motes (the largest tables).
+@pytest.mark.parametrize("setting", ["2", "4"])
 @pytest.mark.parametrize("learner", LEARNERS)
-def test_messages_per_iteration_are_as_documented(learner):
+def test_messages_per_iteration_are_as_documented(learner, setting):
     iterations = 1000
-    r = experiment.run(experiment.params(learner, SETTING, iterations=iterations, seed=4, channel="ideal"))
-    sim_dir = experiment.build(learner, SETTING)
-    expected = documented(learner, SETTING, sim_dir)
+    r = experiment.run(experiment.params(learner, setting, iterations=iterations, seed=4, channel="ideal"))
+    sim_dir = experiment.build(learner, setting)
+    expected = documented(learner, setting, sim_dir)
     names = kind_names(learner)
     sent = {names[k["kind"]]: k["sent"] for k in r["messages"]["by_kind"]}
     assert {k: v for k, v in sent.items() if v} == {k: v * iterations for k, v in expected.items() if v}

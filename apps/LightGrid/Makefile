@@ -48,8 +48,9 @@ endif
 SIM_MAX_MOTES ?= 16
 VE_GEN := $(LIGHTGRID_ROOT)/lib/drl/ve/build/ve-gen
 PREBUILD := $(GEN_DIR)/LightGridSetting.h $(GEN_DIR)/VePlan.h
-# Room for the serial reports (lightgrid_traffic is 33 bytes) and the learners' messages.
-override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=48 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
+# Room for the serial reports (lightgrid_traffic is 37 bytes) and the learners' messages
+# (a VE table over three motes is 57).
+override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=64 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
   -I$(LIGHTGRID_ROOT)/lib/drl/ve -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
 
 include ../../support/make/Makerules

@@ -4,6 +4,11 @@
 #include "Schedule.h"
 #include "VariableElimination.h"
 
+/* A VE_UP message carries a whole table: it must fit one packet. */
+#if 3 + 2 * DRL_VE_MAX_TABLE > TOSH_DATA_LENGTH
+#error "cql: this setting's variable-elimination tables do not fit TOSH_DATA_LENGTH; raise it"
+#endif
+
 module CQLP @safe() {
   provides interface Init;
   provides interface Learner;
