@@ -11,8 +11,8 @@ is optimal):
     learner  climbing  partial  full   penalty-100  penalty-0
     il           0        0       0        0           100
     optdrl     100        0       0      100           100
-    fmq        100      100      12      100           100
-    fmqb       100      100      12      100           100
+    fmq        100      100      18      100           100
+    fmqb       100      100      18      100           100
     wolf         0        0       0        0           100
 """
 
