@@ -29,3 +29,12 @@ def sim_app():
 
 def run(cmd, **kw):
     return subprocess.run(cmd, capture_output=True, text=True, **kw)
+
+
+def compile_host_c99(tmp_path, source, include_dir):
+    """Compiles a probe as strict C99 on the host (-pedantic, -Wconversion, -Werror);
+    returns the compiler's result."""
+    src = tmp_path / "probe.c"
+    src.write_text(source)
+    return run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Wconversion", "-Werror",
+                "-I", include_dir, "-c", str(src), "-o", str(tmp_path / "probe.o")])

@@ -583,9 +583,6 @@ def test_headers_compile_for_the_mote(tmp_path):
 
 
 def test_headers_compile_as_plain_c99_on_the_host(tmp_path):
-    src = tmp_path / "probe.c"
-    src.write_text(AVR_PROBE)
-    res = subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Wconversion",
-                          "-Werror", "-I", DRL, "-c", str(src), "-o", str(tmp_path / "probe.o")],
-                         capture_output=True, text=True)
+    from conftest import compile_host_c99
+    res = compile_host_c99(tmp_path, AVR_PROBE, DRL)
     assert res.returncode == 0, res.stderr

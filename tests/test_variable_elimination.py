@@ -623,11 +623,8 @@ def test_runtime_compiles_for_the_mote(tmp_path, actions):
 
 
 def test_runtime_compiles_as_plain_c99_on_the_host(tmp_path):
-    src = tmp_path / "probe.c"
-    src.write_text(AVR_PROBE)
-    res = subprocess.run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Wconversion",
-                          "-Werror", "-I", VE, "-c", str(src), "-o", str(tmp_path / "probe.o")],
-                         capture_output=True, text=True)
+    from conftest import compile_host_c99
+    res = compile_host_c99(tmp_path, AVR_PROBE, VE)
     assert res.returncode == 0, res.stderr
 
 
