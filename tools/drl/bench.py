@@ -8,14 +8,15 @@ to 1,000 motes, each case simulating 100 mote-hours.
 lightgrid: one light-grid run of each learner, 60,000 iterations of the 5
 motes of Setting 2 (deterministic), with the ideal channel and with the
 packet-level radio; the wall time of the simulation itself (simapp's own
-clock, so process start-up is not counted), and what 2,000 such runs cost on
-this machine's cores."""
+clock, so process start-up is not counted), what 2,000 such runs cost on
+this machine's cores, and the RAM the learner takes on one mote (its tables,
+and all its state; memory.py)."""
 
 import os
 import statistics
 import tempfile
 
-from . import experiment, simrun, topology
+from . import experiment, memory, simrun, topology
 
 APP = "tests/RadioCounter"
 
@@ -40,6 +41,9 @@ def lightgrid(repeat=3, iterations=60000, out=print):
     cores = os.cpu_count() or 1
     for algorithm in experiment.algorithms():
         sim_dir = experiment.build(algorithm, "2")
+        ram = memory.learner_ram(sim_dir)
+        out("lightgrid_%s_table_ram_bytes: %d" % (algorithm, ram["tables"]))
+        out("lightgrid_%s_learner_ram_bytes: %d" % (algorithm, ram["total"]))
         for channel in experiment.CHANNELS:
             walls, events = [], []
             for seed in range(1, repeat + 1):
