@@ -1,6 +1,5 @@
 #include "Drl.h"
 #include "Exploration.h"
-#include "Schedule.h"
 
 /* Boltzmann exploration, exp by the lookup table in flash. The temperature,
  * in reward units, decays every iteration from START towards FLOOR by

@@ -8,6 +8,7 @@
  * each one overridable at build time (make sim DRL=il CFLAGS=-DDRL_ALPHA_SHIFT=4). */
 
 #include "FixedPoint.h"
+#include "Schedule.h"
 #include "DrlProblem.h"
 
 /* Discount factor, Q0.16: 0.5. The light grid's rewards do not depend on the
@@ -41,6 +42,17 @@
 #ifndef DRL_EPSILON_DECAY32
 #define DRL_EPSILON_DECAY32 4294537821UL
 #endif
+/* The epsilon schedule above, for every learner that explores epsilon-greedily. */
+static inline void drl_epsilon_init(drl_decay_t *d)
+{
+  drl_decay_init32(d, DRL_EPSILON_DECAY32);
+}
+
+static inline uint16_t drl_epsilon(const drl_decay_t *d)
+{
+  return (uint16_t)drl_decay_value(d, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16);
+}
+
 /* Boltzmann: T(t) = floor + (start - floor) * decay^t in reward units. */
 #ifndef DRL_TEMPERATURE_START
 #define DRL_TEMPERATURE_START 500UL

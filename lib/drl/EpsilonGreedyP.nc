@@ -1,6 +1,5 @@
 #include "Drl.h"
 #include "Exploration.h"
-#include "Schedule.h"
 
 /* epsilon-greedy with an exponentially decaying epsilon; ties between greedy
  * actions are broken by the mote's id, so that motes do not coordinate on
@@ -14,12 +13,12 @@ implementation {
   drl_decay_t decay;
 
   command error_t Init.init() {
-    drl_decay_init32(&decay, DRL_EPSILON_DECAY32);
+    drl_epsilon_init(&decay);
     return SUCCESS;
   }
 
   command uint8_t ActionSelection.select(const int16_t* values, uint8_t n) {
-    uint16_t eps = (uint16_t)drl_decay_value(&decay, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16);
+    uint16_t eps = drl_epsilon(&decay);
     uint16_t r1 = call Random.rand16();
     uint16_t r2 = call Random.rand16();
     return drl_epsilon_greedy(values, n, eps, r1, r2, (uint8_t)TOS_NODE_ID);

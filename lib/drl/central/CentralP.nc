@@ -1,7 +1,6 @@
 #include "Drl.h"
 #include "DrlMessages.h"
 #include "Exploration.h"
-#include "Schedule.h"
 
 module CentralP @safe() {
   provides interface Init;
@@ -38,7 +37,7 @@ implementation {
 
   command error_t Init.init() {
     self = DRL_AGENT_OF_NODE(TOS_NODE_ID);
-    drl_decay_init32(&epsilon, DRL_EPSILON_DECAY32);
+    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -85,7 +84,7 @@ implementation {
                       drl_visit_shift(&visits[jointState][jointAction]));
     greedy = argmax(q[next]);
     a = greedy;
-    if (call Random.rand16() < (uint16_t)drl_decay_value(&epsilon, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16))
+    if (call Random.rand16() < drl_epsilon(&epsilon))
       a = (uint16_t)(((uint32_t)call Random.rand16() * CENTRAL_JOINT) >> 16);
     drl_decay_step(&epsilon);
     chosen = a;

@@ -1,7 +1,6 @@
 #include "Drl.h"
 #include "DrlMessages.h"
 #include "Exploration.h"
-#include "Schedule.h"
 #include "VariableElimination.h"
 
 /* A VE_UP message carries a whole table: it must fit one packet. */
@@ -39,6 +38,7 @@ implementation {
   uint16_t iteration;
   uint8_t state, nextState, action;
   int16_t reward;
+  int32_t ownDelta;            /* this mote's part of the TD error */
   uint8_t best[DRL_AGENTS];    /* the greedy joint action; stale entries stay */
   uint8_t chosen[DRL_AGENTS];  /* the actions played this iteration */
   ve_msg_t in[DRL_AGENTS];    /* by sender, compacted when used */
@@ -72,7 +72,7 @@ implementation {
     for (j = 0; j < DRL_AGENTS; j++)
       if (j != self && ((scopes[j] >> self) & 1))
         needed = TRUE;
-    drl_decay_init32(&epsilon, DRL_EPSILON_DECAY32);
+    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -86,7 +86,7 @@ implementation {
   }
 
   command uint8_t Learner.choose(uint8_t s) {
-    uint16_t eps = (uint16_t)drl_decay_value(&epsilon, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16);
+    uint16_t eps = drl_epsilon(&epsilon);
     uint16_t r1 = call Random.rand16();
     uint16_t r2 = call Random.rand16();
     state = s;
@@ -107,10 +107,10 @@ implementation {
   }
 
   void shareDelta() {
-    int32_t delta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
-                    - part(state, action, chosen);
+    ownDelta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
+               - part(state, action, chosen);
     phase = WAIT_DELTA;
-    if (call Deltas.share(iteration, delta, DRL_ALL_AGENTS & ~(1 << self), DRL_AGENTS * DRL_CQL_HOP_MS) != SUCCESS) {
+    if (call Deltas.share(iteration, ownDelta, DRL_ALL_AGENTS & ~(1 << self), DRL_AGENTS * DRL_CQL_HOP_MS) != SUCCESS) {
       phase = IDLE;
       signal Learner.learnt(FAIL);
     }
@@ -275,8 +275,7 @@ implementation {
   event void Deltas.done(uint16_t it, const int32_t* values, uint8_t received) {
     uint8_t j, k;
     uint8_t all = DRL_ALL_AGENTS & ~(1 << self);
-    int32_t delta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
-                    - part(state, action, chosen);
+    int32_t delta = ownDelta;
     int16_t step;
     phase = IDLE;
     inMask = 0;

@@ -1,6 +1,5 @@
 #include "Drl.h"
 #include "Exploration.h"
-#include "Schedule.h"
 
 module WoLFP @safe() {
   provides interface Init;
@@ -35,7 +34,7 @@ implementation {
       uniform(pi[s]);
       uniform(avg[s]);
     }
-    drl_decay_init32(&epsilon, DRL_EPSILON_DECAY32);
+    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -48,7 +47,7 @@ implementation {
   }
 
   command uint8_t Learner.choose(uint8_t s) {
-    uint16_t eps = (uint16_t)drl_decay_value(&epsilon, DRL_EPSILON_START16, DRL_EPSILON_FLOOR16);
+    uint16_t eps = drl_epsilon(&epsilon);
     uint16_t r1 = call Random.rand16();
     uint16_t r2 = call Random.rand16();
     state = s;
