@@ -7,12 +7,11 @@ import concurrent.futures
 import ctypes
 import glob
 import os
-import subprocess
 
 import pytest
 
 from conftest import ROOT
-from drl import experiment
+from drl import experiment, memory
 
 SETTINGS = sorted(os.path.basename(p)[len("setting"):-len(".conf")]
                   for p in glob.glob(os.path.join(ROOT, "lib", "lightgrid", "settings", "setting*.conf")))
@@ -27,7 +26,6 @@ TABLES = {
 }
 ITERATIONS = 60000
 CHECKS = 10
-SIM_MAX_MOTES = 16      # apps/LightGrid/Makefile
 
 
 @pytest.fixture(scope="module")
@@ -38,20 +36,11 @@ def builds():
     return dict(zip(cases, dirs))
 
 
-def symbol_sizes(lib_path):
-    out = subprocess.run(["nm", "-S", lib_path], capture_output=True, text=True, check=True).stdout
-    sizes = {}
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) == 4:
-            sizes[parts[3]] = int(parts[1], 16)
-    return sizes
-
-
 def extremes(sim_dir, learner, setting, environment):
     import TOSSIM
     t = TOSSIM.Tossim([], app=sim_dir, motes=6)
-    sizes = symbol_sizes(os.path.join(sim_dir, "libtossim-app.so"))
+    sizes = memory.data_symbols(os.path.join(sim_dir, "libtossim-app.so"))
+    motes = memory.sim_max_motes(sim_dir)
     t.randomSeed(7)
     for i in range(6):
         for j in range(6):
@@ -65,8 +54,8 @@ def extremes(sim_dir, learner, setting, environment):
     for _ in range(CHECKS):
         t.runFor(ITERATIONS * period / CHECKS)
         for name in TABLES[learner]:
-            per_mote = sizes[name] // SIM_MAX_MOTES // 2
-            values = (ctypes.c_int16 * (per_mote * SIM_MAX_MOTES)).in_dll(t._lib, name)
+            per_mote = sizes[name] // motes // 2
+            values = (ctypes.c_int16 * (per_mote * motes)).in_dll(t._lib, name)
             for mote in range(1, 6):
                 row = [v for v in values[mote * per_mote:(mote + 1) * per_mote] if v != -32768]
                 lo, hi = min([lo] + row), max([hi] + row)

@@ -8,6 +8,7 @@ each mote's counters back from what it wrote to its serial port, decoded
 through nescc-mig from apps/LightGrid/LightGrid.h. Result files hold no wall
 times, so the same run gives the same file, byte for byte."""
 
+import functools
 import json
 import os
 import statistics
@@ -70,7 +71,9 @@ def build(algorithm, setting, defines=""):
     return _builds[key]
 
 
+@functools.lru_cache(maxsize=None)
 def message_classes():
+    """The decoders of the serial reports (loaded once per process)."""
     return (messages.load(HEADER, "lightgrid_status", [APP_DIR]),
             messages.load(HEADER, "lightgrid_traffic", [APP_DIR]))
 
@@ -165,8 +168,9 @@ def result_of(p, res, streams, status_cls, traffic_cls):
             "room": {"observations": int(r["observations"]), "reward_sum": int(r["reward_sum"]),
                      "level": int(r["level"]), "state": int(r["state"])},
             "reports": len(status),
-            "final_report": {k: final[k] for k in fields_of(status_cls)} if final else None,
-            "traffic": [dict((f, t[f]) for f in fields_of(traffic_cls)) for _, t in sorted(last_traffic.items())],
+            "final_report": {k: final[k] for k in messages.fields(status_cls)} if final else None,
+            "traffic": [dict((f, t[f]) for f in messages.fields(traffic_cls))
+                        for _, t in sorted(last_traffic.items())],
         })
     iterations = int(res["iterations"])
     tx = sum(m["radio"]["tx_packets"] for m in per_mote)
@@ -200,10 +204,6 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         w["mean_global_reward"] = float(w["mean_global_reward"])
         w["greedy_optimal"] = float(w["greedy_optimal"])
     return out
-
-
-def fields_of(cls):
-    return messages.fields(cls)
 
 
 def snapshot(t, value):

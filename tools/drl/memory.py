@@ -25,20 +25,26 @@ def sim_max_motes(sim_dir):
     return int(m.group(1))
 
 
+def data_symbols(binary):
+    """Sizes in bytes of the data and bss symbols of a binary, by name."""
+    out = subprocess.run(["nm", "-S", binary], capture_output=True, text=True, check=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "bBdD":
+            sizes[parts[3]] = int(parts[1], 16)
+    return sizes
+
+
 def learner_ram(sim_dir):
     """{"tables": bytes, "total": bytes} per mote for the learner of this build."""
     motes = sim_max_motes(sim_dir)
-    out = subprocess.run(["nm", "-S", os.path.join(sim_dir, "simapp")], capture_output=True, text=True,
-                         check=True).stdout
     tables = total = 0
-    for line in out.splitlines():
-        parts = line.split()
-        if len(parts) != 4 or parts[2] not in "bBdD":
-            continue
-        m = SYMBOL.match(parts[3])
+    for name, whole in data_symbols(os.path.join(sim_dir, "simapp")).items():
+        m = SYMBOL.match(name)
         if not m:
             continue
-        size = int(parts[1], 16) // motes
+        size = whole // motes
         total += size
         if m.group(2) in TABLE_VARIABLES:
             tables += size
