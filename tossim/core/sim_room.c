@@ -176,13 +176,17 @@ int sim_room_configure(const char *setting_path, const char *environment, double
   /* Its own stream: the environment's draws do not depend on the radio's. */
   lg_env_init(&room.env, &room.setting, kind, rho, seed ^ 0x6c69676874677269ULL);
   uint32_t joints = sim_room_joint_count();
-  room.optimal = sim_must_calloc(joints, "the optimal joint actions");
+  int64_t *values = sim_must_calloc(joints * sizeof *values, "the joint actions' values");
   int64_t best = INT64_MIN;
+  for (uint32_t j = 0; j < joints; j++) {
+    values[j] = value2(j);
+    if (values[j] > best)
+      best = values[j];
+  }
+  room.optimal = sim_must_calloc(joints, "the optimal joint actions");
   for (uint32_t j = 0; j < joints; j++)
-    if (value2(j) > best)
-      best = value2(j);
-  for (uint32_t j = 0; j < joints; j++)
-    room.optimal[j] = value2(j) == best;
+    room.optimal[j] = values[j] == best;
+  free(values);
   room.window = window;
   if (window)
     room.windows = sim_must_calloc((iterations + window - 1) / window * sizeof *room.windows,
