@@ -125,6 +125,15 @@ static inline uint8_t drl_visit_shift(uint8_t *visits)
   return k;
 }
 
+/* How many motes a bitmask of agents names. */
+static inline uint8_t drl_bits(uint8_t mask)
+{
+  uint8_t n = 0;
+  for (; mask; mask &= (uint8_t)(mask - 1))
+    n++;
+  return n;
+}
+
 /* A learner's own messages, by kind (lib/drl/Traffic.nc). */
 typedef struct {
   uint32_t sent, received, missed, late, duplicate;

@@ -28,11 +28,8 @@ implementation {
   int32_t earlyValues[DRL_AGENTS];
 
   void close() {
-    uint8_t i;
     call Deadline.stop();
-    for (i = 0; i < DRL_AGENTS; i++)
-      if ((expect >> i) & 1 && !((received >> i) & 1))
-        call Traffic.missed(KIND);
+    call Traffic.missed(KIND, drl_bits(expect & ~received));
     open = FALSE;
     signal Exchange.done(iteration, values, received);
   }

@@ -5,7 +5,7 @@
 interface Traffic {
   command void sent(uint8_t kind, uint8_t bytes);
   command void received(uint8_t kind, uint8_t bytes);
-  command void missed(uint8_t kind);
+  command void missed(uint8_t kind, uint8_t count);
   command void late(uint8_t kind);
   command void duplicate(uint8_t kind);
 }

@@ -22,9 +22,9 @@ implementation {
     }
   }
 
-  command void Traffic.missed(uint8_t kind) {
+  command void Traffic.missed(uint8_t kind, uint8_t count) {
     if (kind < DRL_MESSAGE_KINDS)
-      counts[kind].missed++;
+      counts[kind].missed += count;
   }
 
   command void Traffic.late(uint8_t kind) {

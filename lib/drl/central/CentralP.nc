@@ -72,9 +72,7 @@ implementation {
     int16_t* v;
     uint8_t i;
     call Wait.stop();
-    for (i = 0; i < DRL_AGENTS; i++)
-      if (i != SINK && !((reported >> i) & 1))
-        call Traffic.missed(DRL_KIND_REPORT);
+    call Traffic.missed(DRL_KIND_REPORT, drl_bits(DRL_ALL_AGENTS & ~(1 << SINK) & ~reported));
     for (i = DRL_AGENTS; i-- > 0;) {
       next = next * DRL_ACTIONS + states[i];
       total += rewards[i];
@@ -135,7 +133,7 @@ implementation {
       learnAndDecide();
     } else {
       /* No joint action: play the last one again. */
-      call Traffic.missed(DRL_KIND_JOINT);
+      call Traffic.missed(DRL_KIND_JOINT, 1);
       waiting = FALSE;
       signal Learner.learnt(SUCCESS);
     }

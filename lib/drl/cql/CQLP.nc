@@ -99,13 +99,6 @@ implementation {
     return best[self];
   }
 
-  void missedFrom(uint8_t expected, uint8_t got, uint8_t kind) {
-    uint8_t j;
-    for (j = 0; j < DRL_AGENTS; j++)
-      if (((expected & ~got) >> j) & 1)
-        call Traffic.missed(kind);
-  }
-
   void shareDelta() {
     ownDelta = (int32_t)reward + fix_mul_q16(part(nextState, best[self], best), DRL_GAMMA16)
                - part(state, action, chosen);
@@ -120,7 +113,7 @@ implementation {
   void decide() {
     drl_ve_down_msg_t* m;
     call Wait.stop();
-    missedFrom(scope, downMask, DRL_KIND_VE_DOWN);
+    call Traffic.missed(DRL_KIND_VE_DOWN, drl_bits(scope & ~downMask));
     best[self] = ve_best_response(scope, br, best);
     if (needed && !downBusy && (m = call DownSend.getPayload(&downMsg, sizeof(drl_ve_down_msg_t))) != NULL) {
       m->iteration = iteration;
@@ -146,7 +139,7 @@ implementation {
     uint8_t n = 0, j;
     uint16_t k, size;
     call Wait.stop();
-    missedFrom(senders, inMask, DRL_KIND_VE_UP);
+    call Traffic.missed(DRL_KIND_VE_UP, drl_bits(senders & ~inMask));
     for (j = 0; j < DRL_AGENTS; j++)
       if ((inMask >> j) & 1)
         in[n++] = in[j];
