@@ -148,7 +148,7 @@ def cmd_run(args):
     for g in groups:
         summary = experiment.summarize([results[experiment.run_name(p)] for p in g], optimal[g[0]["setting"]])
         summary["result_files"] = [experiment.run_name(p) + ".json" for p in g]   # in the same directory
-        name = "summary-" + experiment.run_name(dict(g[0], seed=0))[:-len("-seed0")]
+        name = "summary-" + experiment.case_name(g[0])
         experiment.write_result(summary, os.path.join(args.out, name + ".json"))
         summaries.append(summary)
     if args.json:

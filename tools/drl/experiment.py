@@ -92,11 +92,16 @@ def serial_reports(data, status_cls, traffic_cls):
     return status, traffic, dump.corrupt_count(stats)
 
 
-def run_name(p):
+def case_name(p):
+    """What names a case: everything of the parameters but the seed."""
     rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
     loss = "-loss%g" % p["loss"] if p.get("loss") else ""
-    return "%s-%s-%s%s-%s%s-seed%d" % (p["algorithm"], setting_label(p["setting"]), p["environment"],
-                                      rho, p["channel"], loss, p["seed"])
+    return "%s-%s-%s%s-%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
+                                p["channel"], loss)
+
+
+def run_name(p):
+    return "%s-seed%d" % (case_name(p), p["seed"])
 
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
