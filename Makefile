@@ -17,7 +17,8 @@ endif
 PYTHON := .venv/bin/python
 SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
             apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter
-MICA2_APPS := apps/Blink apps/tests/SerialCounter
+MICA2_APPS := apps/Blink apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
+              apps/tests/TestEnergy apps/tests/TestScheduler apps/tests/TestTimers
 HARNESS := platforms/mica2/simavr
 
 .PHONY: all deps sim mica2 test bench clean help

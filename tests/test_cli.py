@@ -112,7 +112,7 @@ def test_dump_reads_a_live_port():
         # Like a mote, send every 0.2 s (opening the port flushes what came
         # before): line noise, a too-short frame, then a report from mote 4.
         for _ in range(150):
-            os.write(master, b"\x00\x7E\x41" + serial.encode_am(7, bytes(range(18)), src=4))
+            os.write(master, b"\x00\x7E\x41" + serial.encode_am(7, bytes(range(22)), src=4))
             ready, _, _ = select.select([proc.stdout], [], [], 0.2)
             if ready:
                 break

@@ -7,8 +7,10 @@ configuration PlatformC {
   uses interface Init as LedsInit;
 }
 implementation {
-  components PlatformP;
+  components PlatformP, HplCC1000P, HplCC1000SpiP;
 
   Init = PlatformP;
   LedsInit = PlatformP.LedsInit;
+  PlatformP.RadioInit -> HplCC1000P.PlatformInit;
+  PlatformP.RadioInit -> HplCC1000SpiP.PlatformInit;
 }

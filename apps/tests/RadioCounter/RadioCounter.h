@@ -2,7 +2,10 @@
 #define RADIO_COUNTER_H
 
 /* Every mote broadcasts its counter on a timer and counts what it hears, as
- * TinyOS's RadioCountToLeds does; it reports its tallies over serial. */
+ * TinyOS's RadioCountToLeds does; it reports its tallies over serial.
+ * Build options: -DRADIO_COUNT_DEST=N sends each counter to mote N alone
+ * (a unicast, acknowledged by the link layer: `acked` counts the acks);
+ * -DRADIO_COUNT_PERIOD_MS=0 makes a mote that only listens. */
 
 enum {
   AM_RADIO_COUNT_MSG = 6,
@@ -11,6 +14,10 @@ enum {
 
 #ifndef RADIO_COUNT_PERIOD_MS
 #define RADIO_COUNT_PERIOD_MS 250
+#endif
+
+#ifndef RADIO_COUNT_DEST
+#define RADIO_COUNT_DEST AM_BROADCAST_ADDR
 #endif
 
 #ifndef RADIO_COUNT_REPORT_MS
@@ -28,6 +35,7 @@ typedef nx_struct radio_count_report {
   nx_uint32_t received;
   nx_uint16_t last_counter;
   nx_uint16_t last_source;
+  nx_uint32_t acked;
 } radio_count_report_t;
 
 #endif

@@ -16,6 +16,7 @@ implementation {
   App.RadioSend -> AMSenderC;
   App.RadioReceive -> AMReceiverC;
   App.RadioAMPacket -> AMReceiverC;
+  App.RadioAcks -> AMSenderC;
 
   App.SerialControl -> SerialActiveMessageC;
   App.ReportSend -> SerialAMSenderC;

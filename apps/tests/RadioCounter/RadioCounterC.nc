@@ -10,6 +10,7 @@ module RadioCounterC @safe() {
     interface AMSend as RadioSend;
     interface Receive as RadioReceive;
     interface AMPacket as RadioAMPacket;
+    interface PacketAcknowledgements as RadioAcks;
     interface SplitControl as SerialControl;
     interface AMSend as ReportSend;
   }
@@ -23,6 +24,7 @@ implementation {
   uint32_t sent;
   uint32_t sendFailed;
   uint32_t received;
+  uint32_t acked;
   uint16_t lastCounter;
   uint16_t lastSource;
 
@@ -32,9 +34,10 @@ implementation {
   }
 
   event void RadioControl.startDone(error_t err) {
-    if (err == SUCCESS)
-      call CountTimer.startPeriodic(RADIO_COUNT_PERIOD_MS);
-    else
+    if (err == SUCCESS) {
+      if (RADIO_COUNT_PERIOD_MS > 0)
+        call CountTimer.startPeriodic(RADIO_COUNT_PERIOD_MS);
+    } else
       call RadioControl.start();
   }
 
@@ -56,7 +59,9 @@ implementation {
     }
     m = call RadioSend.getPayload(&countMsg, sizeof(radio_count_msg_t));
     m->counter = counter;
-    if (call RadioSend.send(AM_BROADCAST_ADDR, &countMsg, sizeof(radio_count_msg_t)) == SUCCESS)
+    if (RADIO_COUNT_DEST != AM_BROADCAST_ADDR)
+      call RadioAcks.requestAck(&countMsg);
+    if (call RadioSend.send(RADIO_COUNT_DEST, &countMsg, sizeof(radio_count_msg_t)) == SUCCESS)
       countBusy = TRUE;
     else
       sendFailed++;
@@ -64,9 +69,11 @@ implementation {
 
   event void RadioSend.sendDone(message_t* msg, error_t err) {
     countBusy = FALSE;
-    if (err == SUCCESS)
+    if (err == SUCCESS) {
       sent++;
-    else
+      if (RADIO_COUNT_DEST != AM_BROADCAST_ADDR && call RadioAcks.wasAcked(msg))
+        acked++;
+    } else
       sendFailed++;
   }
 
@@ -92,6 +99,7 @@ implementation {
     r->received = received;
     r->last_counter = lastCounter;
     r->last_source = lastSource;
+    r->acked = acked;
     if (call ReportSend.send(AM_BROADCAST_ADDR, &reportMsg, sizeof(radio_count_report_t)) == SUCCESS)
       reportBusy = TRUE;
   }

@@ -1,0 +1,23 @@
+/* The Mica2's radio as TinyOS names it: active messages over the CC1000. */
+configuration ActiveMessageC {
+  provides {
+    interface SplitControl;
+    interface AMSend[am_id_t id];
+    interface Receive[am_id_t id];
+    interface Receive as Snoop[am_id_t id];
+    interface Packet;
+    interface AMPacket;
+    interface PacketAcknowledgements;
+  }
+}
+implementation {
+  components CC1000ActiveMessageC as Radio;
+
+  SplitControl = Radio;
+  AMSend = Radio;
+  Receive = Radio.Receive;
+  Snoop = Radio.Snoop;
+  Packet = Radio;
+  AMPacket = Radio;
+  PacketAcknowledgements = Radio;
+}

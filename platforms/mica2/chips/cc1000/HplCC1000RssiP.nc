@@ -1,0 +1,51 @@
+#include "hardware.h"
+
+/* The CC1000's RSSI output on ADC0, referenced to AREF (the supply on a
+ * Mica2): a higher reading is a weaker signal. One conversion at a time for
+ * the radio's clients; the ADC is switched off between conversions, since
+ * an enabled ADC keeps the MCU out of its deeper sleep modes. cancel()
+ * drops the result of a conversion under way. */
+module HplCC1000RssiP @safe() {
+  provides interface ReadNow<uint16_t> as Rssi[uint8_t client];
+  provides async command void cancel();
+}
+implementation {
+  enum {
+    /* ADC clock 7.3728 MHz / 64 = 115 kHz, within the 50-200 kHz the
+     * ADC needs for full resolution; a conversion from cold takes 25 ADC
+     * clocks, 217 us. */
+    ADC_START = _BV(ADEN) | _BV(ADSC) | _BV(ADIE) | _BV(ADPS2) | _BV(ADPS1),
+  };
+
+  uint8_t current;   /* the client + 1 while a conversion runs, else 0 */
+
+  async command error_t Rssi.read[uint8_t client]() {
+    atomic {
+      if (current)
+        return EBUSY;
+      current = client + 1;
+      ADMUX = 0;             /* REFS = AREF, right-adjusted, channel 0 */
+      ADCSRA = ADC_START;
+    }
+    return SUCCESS;
+  }
+
+  async command void cancel() {
+    atomic {
+      current = 0;
+      ADCSRA = 0;
+    }
+  }
+
+  ATM128_ISR(ADC_vect) {
+    uint8_t client = current;
+    uint16_t value = ADCL;
+    value |= (uint16_t)ADCH << 8;
+    ADCSRA = 0;
+    current = 0;
+    if (client)
+      signal Rssi.readDone[client - 1](SUCCESS, value);
+  }
+
+  default async event void Rssi.readDone[uint8_t client](error_t result, uint16_t val) { }
+}
