@@ -1,0 +1,1311 @@
+/*
+ * mica2-net: a network of simulated Mica2 motes, each an ATmega128 on
+ * libsimavr running its own unmodified firmware image, with a CC1000 model
+ * on its pins (cc1000_model.c) and a bit-level channel between the radios
+ * (channel.c).
+ *
+ *   mica2-net --mote ID[-ID]=IMAGE ... --seconds S [--topology F] [--loss P]
+ *             [--seed N] [--boot-spread S] [--serial-dir D] [--spi-trace F]
+ *             [--reg-trace F] [--json]
+ *
+ * Each mote gets its node id patched into the flash image of .data before it
+ * starts (the initial values of TOS_NODE_ID and ActiveMessageAddressC__addr,
+ * as TinyOS's install step does). The motes advance together in steps of
+ * one radio byte time (3072 cycles): every mote runs to the step's end B,
+ * then the next; sleep takes no wall time. What each CC1000 clocks into its
+ * MCU's SPI at a byte tick was on the air a byte earlier, so by then every
+ * transmitter's bits are known.
+ *
+ * Pins and peripherals as the Mica2 wires them:
+ *   PD4 PALE, PD6 PCLK, PD7 PDATA   the CC1000 configuration bus
+ *   PA6 CHP_OUT                     PLL lock (high when the synthesizer is
+ *                                   on and calibrated)
+ *   SPI (slave), SCK from DCLK      one byte per byte time in RX and TX
+ *   ADC0                            RSSI: V = (-49.2 - P_dBm) / 51.3 at 433 MHz
+ *                                   (-45.5 - P) / 50.0 above 600 MHz; AREF =
+ *                                   supply = 3.0 V, reading V / 3.0 * 1024
+ *   PA2, PA1, PA0                   Led0, Led1, Led2, active low
+ *   UART0                           captured to --serial-dir D/mote-ID.bin
+ *
+ * Debian's libsimavr 1.6, measured with a probe firmware in SPI slave mode
+ * (a byte raised on SPI_IRQ_INPUT lands in SPDR, raises the SPI interrupt
+ * once, no stray interrupt from writing SPDR, and the current SPDR goes out
+ * on SPI_IRQ_OUTPUT), differs from the chip in two ways, put right here
+ * around its SPDR handlers: reading SPDR clears simavr's receive register,
+ * so a second read gave 0 instead of the byte received; and the byte sent
+ * at the next transfer is whatever SPDR last held, read or written, so a
+ * read after a write replaced the byte to send (a burst of 0xAA... went out
+ * as 0x00...). Here SPDR reads the last byte received until the next one
+ * arrives, and the byte on the air is the one the firmware last wrote.
+ * Its ports: an input pin that the firmware's PORT bit pulls up reads 1
+ * after every write to the port, whatever the IRQ that drove it said; so the
+ * CC1000's PDATA (PD7) and CHP_OUT (PA6) are driven as the port's
+ * "external" state, which simavr keeps.
+ * Its UART reset sets TXEN in UCSR0B and UCSR1B (the chip resets them to 0,
+ * and TinyOS picks IDLE over POWER_SAVE while a UART is on): cleared here.
+ * Its ADC scales by 1023 / AREF, and its mega128 core has no AREF value of
+ * its own (3.3 V is assumed, with a warning): the harness sets AREF, AVCC
+ * and VCC to 3.0 V and feeds ADC0 the millivolts that make the reading come
+ * out as V / 3.0 * 1024.
+ *
+ * Output: `name: value` lines, the run's first, then `mote ID NAME: VALUE`
+ * per mote (or one JSON document with --json). A mote whose firmware
+ * crashes (simavr's crash, the PC outside the program, the stack below the
+ * end of .bss) stops there and is reported with the cycle and PC; the others
+ * run on; the exit status is then 1. Input errors exit with status 2.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <gelf.h>
+#include <inttypes.h>
+#include <libelf.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/time.h>
+#include <unistd.h>
+
+#include <simavr/sim_avr.h>
+#include <simavr/sim_elf.h>
+#include <simavr/sim_io.h>
+#include <simavr/sim_cycle_timers.h>
+#include <simavr/avr_ioport.h>
+#include <simavr/avr_uart.h>
+#include <simavr/avr_spi.h>
+#include <simavr/avr_adc.h>
+
+#include "cc1000_model.h"
+#include "channel.h"
+
+#define MCU "atmega128"
+#define CPU_HZ 7372800ULL
+#define RAMEND 0x10FF
+#define MAX_MOTES 256
+#define STACK_PAINT 0xC5
+#define SUPPLY_MV 3000
+
+/* ATmega128 data-space addresses */
+#define A_SPCR 0x2D
+#define A_SPDR 0x2F
+#define A_ADMUX 0x27
+#define A_MCUCR 0x55
+#define A_UCSR0B 0x2A
+#define A_UCSR1B 0x9A
+#define A_SPL 0x5D
+#define A_SPH 0x5E
+#define SPCR_SPE 0x40
+
+enum { EXIT_CRASH = 1, EXIT_USAGE = 2 };
+
+static const char *prog = "mica2-net";
+
+/* Led0 red PA2, Led1 green PA1, Led2 yellow PA0 */
+static const int led_bit[3] = { 2, 1, 0 };
+
+/* MCUCR SM2..0 -> sleep mode names (4 and 5 are reserved) */
+static const char *const sleep_names[8] = {
+	"idle", "adc_noise_reduction", "power_down", "power_save",
+	"reserved4", "reserved5", "standby", "extended_standby",
+};
+
+enum { MOTE_RUNNING, MOTE_HALTED, MOTE_CRASHED, MOTE_FAILED };
+static const char *const state_names[] = { "running", "halted", "crashed", "failed" };
+
+struct image {
+	char *path;
+	elf_firmware_t fw;
+	uint32_t data_vma, data_size, data_lma;
+	int32_t id_at, am_at;		/* flash offsets of the id variables, -1: absent */
+	uint16_t bss_end;
+	uint32_t code_end;
+};
+
+struct mote {
+	int index;
+	uint16_t id;
+	struct image *image;
+	avr_t *avr;
+	int state;
+	uint64_t stop_cycle;
+	uint32_t stop_pc;
+	char stop_reason[160];
+	int failing;			/* set from a callback: stop after this instruction */
+	uint64_t boot_cycle;		/* the mote is off (held in reset) until then */
+
+	/* CPU */
+	uint64_t sleep_cycles[8];
+	uint64_t end_cycle;
+
+	/* LEDs */
+	uint8_t porta, ddra;
+	int lit[3];
+	uint64_t lit_since[3], lit_cycles[3], led_changes[3];
+
+	/* UART0 */
+	FILE *serial;
+	uint64_t uart_bytes;
+
+	/* radio */
+	struct cc1000 cc;
+	avr_irq_t *spi_in, *pa6, *pd7, *adc0;
+	uint8_t spi_written, spi_received;
+	avr_io_read_t spdr_read;
+	void *spdr_read_param;
+	avr_io_write_t spdr_write;
+	void *spdr_write_param;
+
+	/* stack */
+	uint16_t lowest_sp;
+};
+
+static struct {
+	struct mote motes[MAX_MOTES];
+	int n;
+	struct image images[MAX_MOTES];
+	int nimages;
+	struct channel *ch;
+	FILE *reg_trace;
+	uint64_t limit;
+} net;
+
+/* ---- errors ---------------------------------------------------------------- */
+
+static void usage_error(const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "%s: ", prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fprintf(stderr, " (try %s --help)\n", prog);
+	exit(EXIT_USAGE);
+}
+
+static void input_error(const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "%s: ", prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+	exit(EXIT_USAGE);
+}
+
+static void help(void)
+{
+	printf("usage: %s --mote ID[-ID]=IMAGE ... --seconds S [options]\n"
+	       "Runs Mica2 firmware images (AVR ELF, e.g. build/mica2/main.exe) on simulated\n"
+	       "ATmega128s (simavr, %llu Hz), one per node id, with a CC1000 radio model on\n"
+	       "each and a bit-level 19.2 kbit/s channel between them; prints what each did as\n"
+	       "`name: value` lines (`mote ID NAME: VALUE` per mote).\n"
+	       "  --mote ID=IMAGE     a mote with node id ID (0-65534) running IMAGE; ID-ID gives\n"
+	       "                      one mote per id of the range; repeat for more (at most %d)\n"
+	       "  --seconds S         simulated seconds (positive)\n"
+	       "  --topology F        links from F: `gain SRC DST DBM`, `loss SRC DST P` (a loss\n"
+	       "                      line alone adds the link at %.0f dBm), `noise ...` ignored,\n"
+	       "                      `#` comments; only the links listed exist (default: every\n"
+	       "                      mote hears every other at %.0f dBm)\n"
+	       "  --loss P            loss probability of every link (0-1), decided per\n"
+	       "                      transmission burst and link\n"
+	       "  --seed N            seed of the channel's noise, loss, RSSI jitter and boot times\n"
+	       "                      (default 1)\n"
+	       "  --boot-spread S     each mote boots at a random time in [0, S) seconds (default 0:\n"
+	       "                      all at once); its counts start there\n"
+	       "  --serial-dir D      write each mote's UART0 bytes to D/mote-ID.bin\n"
+	       "  --spi-trace F       write every TX burst as `tx: ID CYCLE HEXBYTES` (the bytes\n"
+	       "                      each firmware put on the air; CYCLE: the burst's start;\n"
+	       "                      bursts that put none on the air, as in calibration, left out)\n"
+	       "  --reg-trace F       write every CC1000 register access as\n"
+	       "                      `reg: ID CYCLE write|read ADDR VALUE` (hex)\n"
+	       "  --json              print one JSON document instead of `name: value` lines\n"
+	       "  --timing            print the wall time of the simulation on stderr\n"
+	       "  -h, --help          this text\n"
+	       "The same inputs and seed give the same output, bit for bit. A mote that crashes\n"
+	       "is reported with its cycle and PC and stops; the others run on; exit status 1.\n"
+	       "Input errors are one line on stderr and exit status 2.\n",
+	       prog, (unsigned long long)CPU_HZ, MAX_MOTES, CH_DEFAULT_GAIN_DBM, CH_DEFAULT_GAIN_DBM);
+}
+
+/* ---- images ------------------------------------------------------------------ */
+
+/* simavr's messages never reach the output: the first error of a mote's
+ * step is kept, for the reason of a crash it causes. */
+static char simavr_error[160];
+
+static void quiet_logger(avr_t *avr, const int level, const char *fmt, va_list ap)
+{
+	char buf[sizeof(simavr_error)], *p = buf, *q = simavr_error;
+	(void)avr;
+	if (level > LOG_ERROR || simavr_error[0])
+		return;
+	vsnprintf(buf, sizeof(buf), fmt, ap);
+	/* one line, without terminal colours */
+	while (*p && q < simavr_error + sizeof(simavr_error) - 1) {
+		if (*p == '\033') {
+			while (*p && *p != 'm')
+				p++;
+			if (*p)
+				p++;
+			continue;
+		}
+		*q++ = (*p == '\n' || *p == '\r') ? ' ' : *p;
+		p++;
+	}
+	while (q > simavr_error && q[-1] == ' ')
+		q--;
+	*q = 0;
+}
+
+static void check_elf_header(const char *path)
+{
+	unsigned char h[20];
+	size_t n;
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		input_error("cannot read image %s: %s", path, strerror(errno));
+	n = fread(h, 1, sizeof(h), f);
+	fclose(f);
+	if (n < sizeof(h) || memcmp(h, "\177ELF", 4) != 0)
+		input_error("image %s is not an ELF file", path);
+	if (h[18] != 83 || h[19] != 0)
+		input_error("image %s is an ELF file, but not for the AVR", path);
+}
+
+static void load_image(struct image *im)
+{
+	int fd;
+	Elf *e;
+	Elf_Scn *scn = NULL;
+	size_t shstrndx, nph;
+	GElf_Shdr sh;
+	Elf_Data *data_bytes = NULL;
+	int have_data = 0;
+	uint32_t id_vma = 0, am_vma = 0, bss_end = 0, end = 0;
+	int have_id = 0, have_am = 0;
+
+	check_elf_header(im->path);
+	if (elf_version(EV_CURRENT) == EV_NONE)
+		input_error("libelf: %s", elf_errmsg(-1));
+	fd = open(im->path, O_RDONLY);
+	if (fd < 0)
+		input_error("cannot read image %s: %s", im->path, strerror(errno));
+	e = elf_begin(fd, ELF_C_READ, NULL);
+	if (!e || elf_kind(e) != ELF_K_ELF || elf_getshdrstrndx(e, &shstrndx) != 0)
+		input_error("image %s is not a readable ELF file", im->path);
+	im->code_end = 0;
+	while ((scn = elf_nextscn(e, scn)) != NULL) {
+		const char *name;
+		if (!gelf_getshdr(scn, &sh))
+			continue;
+		name = elf_strptr(e, shstrndx, sh.sh_name);
+		if (!name)
+			continue;
+		if (strcmp(name, ".text") == 0) {
+			im->code_end = (uint32_t)(sh.sh_addr + sh.sh_size);
+		} else if (strcmp(name, ".data") == 0) {
+			im->data_vma = (uint32_t)sh.sh_addr;
+			im->data_size = (uint32_t)sh.sh_size;
+			data_bytes = elf_getdata(scn, NULL);
+			have_data = 1;
+		} else if (sh.sh_type == SHT_SYMTAB) {
+			Elf_Data *syms = elf_getdata(scn, NULL);
+			size_t count = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
+			for (size_t i = 0; syms && i < count; i++) {
+				GElf_Sym s;
+				const char *sn;
+				if (!gelf_getsym(syms, (int)i, &s))
+					continue;
+				sn = elf_strptr(e, sh.sh_link, s.st_name);
+				if (!sn)
+					continue;
+				if (strcmp(sn, "TOS_NODE_ID") == 0 && s.st_size == 2) {
+					id_vma = (uint32_t)s.st_value;
+					have_id = 1;
+				} else if (strcmp(sn, "ActiveMessageAddressC__addr") == 0 && s.st_size == 2) {
+					am_vma = (uint32_t)s.st_value;
+					have_am = 1;
+				} else if (strcmp(sn, "__bss_end") == 0) {
+					bss_end = (uint32_t)s.st_value;
+				} else if (strcmp(sn, "_end") == 0) {
+					end = (uint32_t)s.st_value;
+				}
+			}
+		}
+	}
+	if (!im->code_end)
+		input_error("image %s has no .text section", im->path);
+	if (!bss_end)
+		bss_end = end;
+	if (!bss_end)
+		input_error("image %s has neither __bss_end nor _end", im->path);
+	im->bss_end = (uint16_t)(bss_end & 0xFFFF);
+
+	/* .data's load address (LMA), from the segment that holds it */
+	im->data_lma = 0;
+	if (have_data && im->data_size && elf_getphdrnum(e, &nph) == 0) {
+		int found = 0;
+		for (size_t i = 0; i < nph; i++) {
+			GElf_Phdr ph;
+			if (!gelf_getphdr(e, (int)i, &ph) || ph.p_type != PT_LOAD)
+				continue;
+			if (im->data_vma >= ph.p_vaddr && im->data_vma < ph.p_vaddr + ph.p_memsz) {
+				im->data_lma = (uint32_t)(ph.p_paddr + (im->data_vma - ph.p_vaddr));
+				found = 1;
+				break;
+			}
+		}
+		if (!found)
+			input_error("image %s: no loadable segment holds .data", im->path);
+	}
+
+	memset(&im->fw, 0, sizeof(im->fw));
+	if (elf_read_firmware(im->path, &im->fw) != 0 || im->fw.flashsize == 0)
+		input_error("image %s has no program for the AVR", im->path);
+	if (have_data && im->data_size) {
+		if (im->data_lma + im->data_size > im->fw.flashsize || !data_bytes || !data_bytes->d_buf ||
+		    data_bytes->d_size < im->data_size ||
+		    memcmp(im->fw.flash + im->data_lma, data_bytes->d_buf, im->data_size) != 0)
+			input_error("image %s: .data is not where its load address says (0x%x)",
+				    im->path, im->data_lma);
+	}
+	im->id_at = im->am_at = -1;
+	if (have_id && id_vma >= im->data_vma && id_vma + 2 <= im->data_vma + im->data_size)
+		im->id_at = (int32_t)(im->data_lma + (id_vma - im->data_vma));
+	if (have_am && am_vma >= im->data_vma && am_vma + 2 <= im->data_vma + im->data_size)
+		im->am_at = (int32_t)(im->data_lma + (am_vma - im->data_vma));
+	elf_end(e);
+	close(fd);
+}
+
+static struct image *image_for(const char *path)
+{
+	for (int i = 0; i < net.nimages; i++)
+		if (strcmp(net.images[i].path, path) == 0)
+			return &net.images[i];
+	net.images[net.nimages].path = strdup(path);
+	load_image(&net.images[net.nimages]);
+	return &net.images[net.nimages++];
+}
+
+/* ---- the mote's pins ------------------------------------------------------- */
+
+static struct mote *mote_of(avr_t *avr)
+{
+	return (struct mote *)avr->custom.data;
+}
+
+static void stop_mote(struct mote *mo, int state, const char *fmt, ...)
+{
+	va_list ap;
+	uint64_t at = mo->avr->cycle;
+	if (mo->state != MOTE_RUNNING)
+		return;
+	mo->state = state;
+	mo->stop_cycle = at;
+	mo->stop_pc = mo->avr->pc;
+	va_start(ap, fmt);
+	vsnprintf(mo->stop_reason, sizeof(mo->stop_reason), fmt, ap);
+	va_end(ap);
+	if (state == MOTE_CRASHED || state == MOTE_FAILED)
+		fprintf(stderr, "%s: mote %u %s at cycle %" PRIu64 ", pc 0x%05x: %s\n", prog, mo->id,
+			state == MOTE_CRASHED ? "crashed" : "failed", at, mo->stop_pc, mo->stop_reason);
+	cc_finish(&mo->cc, at);
+	ch_stop(net.ch, mo->index, at);
+}
+
+/* Simulated sleep takes no real time; it is only counted, by sleep mode
+ * (MCUCR: SM0 bit 3, SM1 bit 4, SM2 bit 2). simavr advances the clock by
+ * 1 + how_long cycles for each such call. */
+static void on_sleep(avr_t *avr, avr_cycle_count_t how_long)
+{
+	struct mote *mo = mote_of(avr);
+	uint8_t mcucr = avr->data[A_MCUCR];
+	int mode = ((mcucr >> 2) & 1) << 2 | ((mcucr >> 4) & 1) << 1 | ((mcucr >> 3) & 1);
+	mo->sleep_cycles[mode] += 1 + how_long;
+}
+
+static void led_update(struct mote *mo)
+{
+	uint64_t now = mo->avr->cycle;
+	for (int i = 0; i < 3; i++) {
+		uint8_t mask = 1 << led_bit[i];
+		int lit = (mo->ddra & mask) && !(mo->porta & mask);
+		if (lit == mo->lit[i])
+			continue;
+		if (mo->lit[i])
+			mo->lit_cycles[i] += now - mo->lit_since[i];
+		mo->lit[i] = lit;
+		mo->lit_since[i] = now;
+		mo->led_changes[i]++;
+	}
+}
+
+static void porta_written(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	struct mote *mo = param;
+	(void)irq;
+	mo->porta = (uint8_t)value;
+	led_update(mo);
+}
+
+static void ddra_written(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	struct mote *mo = param;
+	(void)irq;
+	mo->ddra = (uint8_t)value;
+	led_update(mo);
+}
+
+static void portd_written(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	struct mote *mo = param;
+	(void)irq;
+	cc_port_d(&mo->cc, (uint8_t)value, mo->avr->cycle);
+}
+
+static void uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	struct mote *mo = param;
+	(void)irq;
+	mo->uart_bytes++;
+	if (mo->serial)
+		fputc((int)(value & 0xFF), mo->serial);
+}
+
+/* Drive an input pin: the level it reads, also when port writes refresh the
+ * pins (simavr's "external" pull state of the port). */
+static void drive_input(struct mote *mo, char port, uint8_t mask, int level, avr_irq_t *irq)
+{
+	avr_ioport_external_t ext = {
+		.name = port, .mask = level >= 0 ? mask : 0, .value = level > 0 ? mask : 0,
+	};
+	avr_ioctl(mo->avr, AVR_IOCTL_IOPORT_SET_EXTERNAL(port), &ext);
+	if (level >= 0)
+		avr_raise_irq(irq, (uint32_t)level);
+}
+
+/* ---- the CC1000's hooks ------------------------------------------------------ */
+
+static avr_cycle_count_t byte_tick(avr_t *avr, avr_cycle_count_t when, void *param);
+
+static avr_cycle_count_t calibration_done(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	struct mote *mo = param;
+	(void)avr;
+	cc_calibration_done(&mo->cc, when);
+	return 0;
+}
+
+static void hook_mode(void *ctx, int old_mode, int new_mode, uint64_t at)
+{
+	struct mote *mo = ctx;
+	ch_mode(net.ch, mo->index, old_mode, new_mode, at);
+	if (new_mode == CC_MODE_RX || new_mode == CC_MODE_TX) {
+		if (!cc_modem_modelled(&mo->cc)) {
+			mo->failing = 1;
+			snprintf(mo->stop_reason, sizeof(mo->stop_reason),
+				 "CC1000 MODEM0 0x%02x is not modelled (only 0x%02x: 19.2 kbit/s Manchester, "
+				 "14.7456 MHz crystal)", mo->cc.reg[CC_MODEM0], CC_MODEM0_MODELLED);
+			return;
+		}
+		/* The byte clock starts with the mode. */
+		avr_cycle_timer_register(mo->avr, CH_BYTE_CYCLES, byte_tick, mo);
+	} else {
+		avr_cycle_timer_cancel(mo->avr, byte_tick, mo);
+	}
+}
+
+static void hook_calibration(void *ctx, uint64_t done_at)
+{
+	struct mote *mo = ctx;
+	avr_cycle_timer_register(mo->avr, done_at - mo->avr->cycle, calibration_done, mo);
+}
+
+static void hook_lock(void *ctx, int level)
+{
+	struct mote *mo = ctx;
+	drive_input(mo, 'A', 1 << 6, level, mo->pa6);
+}
+
+static void hook_pdata(void *ctx, int level)
+{
+	struct mote *mo = ctx;
+	drive_input(mo, 'D', 1 << 7, level, mo->pd7);
+}
+
+static void hook_access(void *ctx, int write, uint8_t addr, uint8_t value, uint64_t at)
+{
+	struct mote *mo = ctx;
+	if (net.reg_trace)
+		fprintf(net.reg_trace, "reg: %u %" PRIu64 " %s %02x %02x\n", mo->id, at,
+			write ? "write" : "read", addr, value);
+}
+
+static void hook_config(void *ctx, uint8_t addr, uint64_t at)
+{
+	struct mote *mo = ctx;
+	(void)addr;
+	(void)at;
+	ch_frequencies(net.ch, mo->index, cc_rx_frequency(&mo->cc), cc_tx_frequency(&mo->cc));
+}
+
+/* ---- SPI: the CC1000's data clock ------------------------------------------- */
+
+static avr_cycle_count_t byte_tick(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	struct mote *mo = param;
+	int spi_on = (avr->data[A_SPCR] & SPCR_SPE) != 0;
+	uint8_t in;
+	if (mo->state != MOTE_RUNNING)
+		return 0;
+	in = ch_tick(net.ch, mo->index, when, spi_on, mo->spi_written);
+	mo->spi_received = in;
+	/* simavr: the byte lands in SPDR, SPIF is set and the interrupt raised
+	 * (when SPE and SPIE are set). */
+	avr_raise_irq(mo->spi_in, in);
+	if (mo->cc.mode == CC_MODE_RX || mo->cc.mode == CC_MODE_TX)
+		return when + CH_BYTE_CYCLES;
+	return 0;
+}
+
+static uint8_t spdr_read(struct avr_t *avr, avr_io_addr_t addr, void *param)
+{
+	struct mote *mo = param;
+	/* keep simavr's own handler in the loop (it clears its receive register) */
+	if (mo->spdr_read)
+		mo->spdr_read(avr, addr, mo->spdr_read_param);
+	return mo->spi_received;
+}
+
+static void spdr_write(struct avr_t *avr, avr_io_addr_t addr, uint8_t v, void *param)
+{
+	struct mote *mo = param;
+	mo->spi_written = v;
+	if (mo->spdr_write)
+		mo->spdr_write(avr, addr, v, mo->spdr_write_param);
+	else
+		avr->data[addr] = v;
+}
+
+/* ---- ADC0: RSSI -------------------------------------------------------------- */
+
+static void adc_started(struct avr_irq_t *irq, uint32_t value, void *param)
+{
+	struct mote *mo = param;
+	union {
+		avr_adc_mux_t mux;
+		uint32_t v;
+	} e = { .v = value };
+	double p, volts, f;
+	int refs, reading;
+	uint32_t mv;
+	(void)irq;
+	if (e.mux.kind != ADC_MUX_SINGLE || e.mux.src != 0)
+		return;
+	p = ch_power_dbm(net.ch, mo->index, mo->avr->cycle);
+	f = cc_rx_frequency(&mo->cc);
+	if (f > 600e6)
+		volts = (-45.5 - p) / 50.0;	/* CC1000 datasheet, 868 MHz */
+	else
+		volts = (-49.2 - p) / 51.3;	/* CC1000 datasheet, 433 MHz */
+	if (volts < 0.0)
+		volts = 0.0;
+	if (volts > 1.2)
+		volts = 1.2;
+	refs = mo->avr->data[A_ADMUX] >> 6;
+	if (refs == 3) {
+		/* internal 2.56 V: simavr's own scale is right there */
+		mv = (uint32_t)lround(volts * 1000.0);
+	} else {
+		/* AREF or AVCC, both the 3.0 V supply on the Mica2: reading
+		 * V / 3.0 * 1024; simavr computes mV * 1023 / 3000. */
+		reading = (int)floor(volts / (SUPPLY_MV / 1000.0) * 1024.0);
+		if (reading > 1023)
+			reading = 1023;
+		mv = (uint32_t)(((uint64_t)reading * SUPPLY_MV + 1022) / 1023);
+	}
+	avr_raise_irq(mo->adc0, mv);
+}
+
+/* ---- set-up ------------------------------------------------------------------- */
+
+static void patch_id(struct image *im, int32_t at, uint16_t id)
+{
+	if (at < 0)
+		return;
+	im->fw.flash[at] = (uint8_t)(id & 0xFF);
+	im->fw.flash[at + 1] = (uint8_t)(id >> 8);
+}
+
+static FILE *open_serial(const char *dir, uint16_t id)
+{
+	char path[4096];
+	FILE *f;
+	snprintf(path, sizeof(path), "%s/mote-%u.bin", dir, id);
+	f = fopen(path, "wb");
+	if (!f)
+		input_error("cannot write %s: %s", path, strerror(errno));
+	return f;
+}
+
+static void setup_mote(struct mote *mo, const char *serial_dir)
+{
+	struct image *im = mo->image;
+	avr_t *avr = avr_make_mcu_by_name(MCU);
+	uint32_t uart_flags = 0;
+	int spdr = AVR_DATA_TO_IO(A_SPDR);
+	struct cc1000_hooks hooks = {
+		.ctx = mo, .mode_changed = hook_mode, .calibration_started = hook_calibration,
+		.lock_level = hook_lock, .pdata_level = hook_pdata, .access = hook_access,
+		.config_changed = hook_config,
+	};
+
+	if (!avr)
+		input_error("simavr has no core '%s'", MCU);
+	mo->avr = avr;
+	avr_init(avr);
+	avr->log = LOG_ERROR;
+	patch_id(im, im->id_at, mo->id);
+	patch_id(im, im->am_at, mo->id);
+	avr_load_firmware(avr, &im->fw);
+	avr->frequency = (uint32_t)CPU_HZ;
+	avr->cycle = mo->boot_cycle;	/* every mote's clock is the network's */
+	avr->vcc = avr->avcc = avr->aref = SUPPLY_MV;
+	avr->sleep = on_sleep;
+	avr->custom.data = mo;
+	/* simavr's UART reset sets TXEN (for printf debugging); the chip resets
+	 * UCSRnB to 0, and TinyOS's sleep-mode choice reads it. */
+	avr->data[A_UCSR0B] = 0;
+	avr->data[A_UCSR1B] = 0;
+
+	/* Paint the RAM above .bss for the stack high-water mark. */
+	for (unsigned a = im->bss_end; a <= RAMEND; a++)
+		avr->data[a] = STACK_PAINT;
+	mo->lowest_sp = RAMEND;
+
+	avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &uart_flags);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uart_out, mo);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_REG_PORT),
+				porta_written, mo);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_DIRECTION_ALL),
+				ddra_written, mo);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_REG_PORT),
+				portd_written, mo);
+	mo->pa6 = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN6);
+	mo->pd7 = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN7);
+	/* simavr 1.6 names the mega128's only SPI 0, later versions '0' */
+	mo->spi_in = avr_io_getirq(avr, AVR_IOCTL_SPI_GETIRQ('0'), SPI_IRQ_INPUT);
+	if (!mo->spi_in)
+		mo->spi_in = avr_io_getirq(avr, AVR_IOCTL_SPI_GETIRQ(0), SPI_IRQ_INPUT);
+	mo->adc0 = avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0);
+	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_OUT_TRIGGER), adc_started, mo);
+	if (!mo->pa6 || !mo->pd7 || !mo->spi_in || !mo->adc0) {
+		fprintf(stderr, "%s: this simavr's %s lacks a port, SPI or ADC IRQ\n", prog, MCU);
+		exit(1);
+	}
+
+	/* SPDR: the receive buffer keeps its byte, the byte to send is the one
+	 * last written (see the top of this file). */
+	mo->spdr_read = avr->io[spdr].r.c;
+	mo->spdr_read_param = avr->io[spdr].r.param;
+	mo->spdr_write = avr->io[spdr].w.c;
+	mo->spdr_write_param = avr->io[spdr].w.param;
+	avr->io[spdr].r.c = spdr_read;
+	avr->io[spdr].r.param = mo;
+	avr->io[spdr].w.c = spdr_write;
+	avr->io[spdr].w.param = mo;
+
+	cc_init(&mo->cc, &hooks, CPU_HZ);
+	mo->cc.mode_since = mo->boot_cycle;
+	drive_input(mo, 'A', 1 << 6, 0, mo->pa6);	/* CHP_OUT low: no lock */
+
+	if (serial_dir)
+		mo->serial = open_serial(serial_dir, mo->id);
+}
+
+/* ---- running --------------------------------------------------------------- */
+
+static avr_cycle_count_t step_end(avr_t *avr, avr_cycle_count_t when, void *param)
+{
+	(void)avr;
+	(void)when;
+	(void)param;
+	return 0;
+}
+
+static void run_to(struct mote *mo, uint64_t B)
+{
+	avr_t *avr = mo->avr;
+	uint32_t code_end = mo->image->code_end;
+	uint16_t sp;
+
+	if (mo->state != MOTE_RUNNING)
+		return;
+	simavr_error[0] = 0;
+	if (avr->cycle < B)
+		avr_cycle_timer_register(avr, B - avr->cycle, step_end, mo);
+	while (avr->cycle < B) {
+		int state;
+		avr->run(avr);
+		state = avr->state;
+		if (state == cpu_Crashed) {
+			stop_mote(mo, MOTE_CRASHED, "simavr stopped the CPU%s%s", simavr_error[0] ? ": " : "",
+				  simavr_error);
+			return;
+		}
+		if (state == cpu_Done) {
+			stop_mote(mo, MOTE_HALTED, "slept (or looped on itself) with interrupts disabled");
+			return;
+		}
+		if (avr->pc >= code_end) {
+			stop_mote(mo, MOTE_CRASHED, "jump outside the program (code ends at 0x%05x)", code_end);
+			return;
+		}
+		if (mo->failing) {
+			char reason[sizeof(mo->stop_reason)];
+			memcpy(reason, mo->stop_reason, sizeof(reason));
+			stop_mote(mo, MOTE_FAILED, "%s", reason);
+			return;
+		}
+	}
+	sp = (uint16_t)(avr->data[A_SPL] | avr->data[A_SPH] << 8);
+	if (sp < mo->lowest_sp)
+		mo->lowest_sp = sp;
+	if (sp < mo->image->bss_end)
+		stop_mote(mo, MOTE_CRASHED, "stack overflow into .bss (SP 0x%04x, .bss ends at 0x%04x)",
+			  sp, mo->image->bss_end);
+}
+
+static void finish_mote(struct mote *mo)
+{
+	uint64_t now = mo->state == MOTE_RUNNING ? mo->avr->cycle : mo->stop_cycle;
+	mo->end_cycle = now;
+	for (int i = 0; i < 3; i++)
+		if (mo->lit[i])
+			mo->lit_cycles[i] += now - mo->lit_since[i];
+	cc_finish(&mo->cc, now);
+	if (mo->serial)
+		fclose(mo->serial);
+}
+
+static unsigned stack_max(const struct mote *mo)
+{
+	unsigned a = mo->image->bss_end;
+	while (a <= RAMEND && mo->avr->data[a] == STACK_PAINT)
+		a++;
+	return a > RAMEND ? 0 : RAMEND - a + 1;
+}
+
+/* ---- output -------------------------------------------------------------- */
+
+static int json;
+static int json_first;
+static const struct mote *out_mote;
+
+static void out_begin(void)
+{
+	if (json) {
+		printf("{");
+		json_first = 1;
+	}
+}
+
+static void out_key(const char *name)
+{
+	if (json) {
+		printf("%s\n%s\"%s\": ", json_first ? "" : ",", out_mote ? "   " : " ", name);
+		json_first = 0;
+	} else if (out_mote) {
+		printf("mote %u %s: ", out_mote->id, name);
+	} else {
+		printf("%s: ", name);
+	}
+}
+
+static void out_u64(const char *name, uint64_t v)
+{
+	out_key(name);
+	printf("%" PRIu64 "%s", v, json ? "" : "\n");
+}
+
+static void out_double(const char *name, double v, int digits)
+{
+	out_key(name);
+	printf("%.*f%s", digits, v, json ? "" : "\n");
+}
+
+static void out_str(const char *name, const char *s)
+{
+	out_key(name);
+	if (!json) {
+		printf("%s\n", s);
+		return;
+	}
+	putchar('"');
+	for (; *s; s++) {
+		if (*s == '"' || *s == '\\')
+			printf("\\%c", *s);
+		else if ((unsigned char)*s < 0x20)
+			printf("\\u%04x", *s);
+		else
+			putchar(*s);
+	}
+	putchar('"');
+}
+
+static void out_motes_begin(void)
+{
+	if (json) {
+		printf(",\n \"per_mote\": [");
+	}
+}
+
+static void out_mote_begin(const struct mote *mo, int first)
+{
+	if (json) {
+		printf("%s\n  {", first ? "" : ",");
+		json_first = 1;
+	}
+	out_mote = mo;
+}
+
+static void out_mote_end(void)
+{
+	if (json)
+		printf("\n  }");
+	out_mote = NULL;
+}
+
+static void out_end(void)
+{
+	if (json)
+		printf("\n ]\n}\n");
+}
+
+static void report_mote(const struct mote *mo)
+{
+	const struct ch_stats *st = ch_stats(net.ch, mo->index);
+	const struct cc1000 *cc = &mo->cc;
+	uint64_t total = mo->end_cycle - mo->boot_cycle, asleep = 0;
+	char name[64], regs[CC_NREGS * 6 + 1], *p = regs;
+
+	out_u64("id", mo->id);
+	out_str("image", mo->image->path);
+	out_str("stop", state_names[mo->state]);
+	if (mo->state != MOTE_RUNNING) {
+		char pc[16];
+		out_u64("stop_cycle", mo->stop_cycle);
+		snprintf(pc, sizeof(pc), "0x%05x", mo->stop_pc);
+		out_str("stop_pc", pc);
+		out_str("stop_reason", mo->stop_reason);
+	}
+	out_u64("boot_cycle", mo->boot_cycle);
+	out_u64("cycles", total);
+	for (int i = 0; i < 8; i++)
+		asleep += mo->sleep_cycles[i];
+	if (asleep > total)
+		asleep = total;
+	out_u64("cpu_active_cycles", total - asleep);
+	for (int i = 0; i < 8; i++) {
+		if ((i == 4 || i == 5) && !mo->sleep_cycles[i])
+			continue;
+		snprintf(name, sizeof(name), "cpu_%s_cycles", sleep_names[i]);
+		out_u64(name, mo->sleep_cycles[i]);
+	}
+	out_double("cpu_duty_cycle", total ? (double)(total - asleep) / (double)total : 0.0, 6);
+	for (int i = 0; i < CC_NMODES; i++) {
+		snprintf(name, sizeof(name), "radio_%s_cycles", cc_mode_names[i]);
+		out_u64(name, cc->mode_cycles[i]);
+	}
+	for (int i = 0; i < 256; i++) {
+		if (!cc->tx_cycles_by_pa[i])
+			continue;
+		snprintf(name, sizeof(name), "radio_tx_cycles_pa_pow_0x%02x", i);
+		out_u64(name, cc->tx_cycles_by_pa[i]);
+	}
+	out_u64("radio_register_writes", cc->writes);
+	out_u64("radio_register_reads", cc->reads);
+	out_u64("radio_calibrations", cc->calibrations);
+	out_double("radio_rx_frequency_hz", cc_rx_frequency(cc), 0);
+	out_double("radio_tx_frequency_hz", cc_tx_frequency(cc), 0);
+	for (int a = 0; a < CC_NREGS; a++) {
+		if (!cc_valid_address((uint8_t)a))
+			continue;
+		p += sprintf(p, "%s%02x=%02x", p == regs ? "" : " ", a, cc->reg[a]);
+	}
+	out_str("radio_registers", regs);
+	out_u64("tx_bursts", st->tx_bursts);
+	out_u64("tx_bytes", st->tx_bytes);
+	out_u64("frames_sent", st->frames_sent);
+	out_u64("frames_sent_bad_crc", st->frames_sent_bad_crc);
+	out_u64("frames_truncated", st->frames_truncated);
+	out_u64("acks_sent", st->acks_sent);
+	out_u64("rx_bytes", st->rx_bytes);
+	out_u64("frames_heard", st->frames_heard);
+	out_u64("frames_missed_collision", st->missed_collision);
+	out_u64("frames_missed_loss", st->missed_loss);
+	out_u64("frames_missed_not_listening", st->missed_not_listening);
+	out_u64("uart_bytes", mo->uart_bytes);
+	for (int i = 0; i < 3; i++) {
+		snprintf(name, sizeof(name), "led%d_changes", i);
+		out_u64(name, mo->led_changes[i]);
+		snprintf(name, sizeof(name), "led%d_lit_cycles", i);
+		out_u64(name, mo->lit_cycles[i]);
+	}
+	out_u64("stack_max_bytes", stack_max(mo));
+	out_u64("stack_lowest_sp", mo->lowest_sp);	/* SP sampled at the steps' ends */
+	out_u64("bss_end", mo->image->bss_end);
+}
+
+/* ---- the command line ------------------------------------------------------- */
+
+struct spec {
+	unsigned lo, hi;
+	const char *image;
+};
+
+static unsigned parse_id(const char *text, size_t len, const char *spec)
+{
+	char buf[16];
+	char *end;
+	unsigned long v;
+	if (len == 0 || len >= sizeof(buf))
+		usage_error("--mote %s: '%.*s' is not a node id (0-65534)", spec, (int)len, text);
+	memcpy(buf, text, len);
+	buf[len] = 0;
+	for (size_t i = 0; i < len; i++)
+		if (buf[i] < '0' || buf[i] > '9')
+			usage_error("--mote %s: '%s' is not a node id (0-65534)", spec, buf);
+	errno = 0;
+	v = strtoul(buf, &end, 10);
+	if (errno || *end || v > 65534)
+		usage_error("--mote %s: node id %s is outside 0-65534", spec, buf);
+	return (unsigned)v;
+}
+
+static void parse_spec(const char *text, struct spec *s)
+{
+	const char *eq = strchr(text, '='), *dash;
+	if (!eq || eq == text || !eq[1])
+		usage_error("--mote needs ID=IMAGE or ID-ID=IMAGE, not '%s'", text);
+	dash = memchr(text, '-', (size_t)(eq - text));
+	if (dash) {
+		s->lo = parse_id(text, (size_t)(dash - text), text);
+		s->hi = parse_id(dash + 1, (size_t)(eq - dash - 1), text);
+		if (s->hi < s->lo)
+			usage_error("--mote %s: the range %u-%u is empty", text, s->lo, s->hi);
+	} else {
+		s->lo = s->hi = parse_id(text, (size_t)(eq - text), text);
+	}
+	s->image = eq + 1;
+}
+
+static double parse_real(const char *opt, const char *text)
+{
+	char *end;
+	double v;
+	errno = 0;
+	v = strtod(text, &end);
+	if (errno || end == text || *end || !isfinite(v))
+		usage_error("%s must be a number, not '%s'", opt, text);
+	return v;
+}
+
+static int mote_index_of(unsigned id)
+{
+	for (int i = 0; i < net.n; i++)
+		if (net.motes[i].id == id)
+			return i;
+	return -1;
+}
+
+static int topology_mote(const char *path, unsigned line, const char *tok)
+{
+	char *end;
+	unsigned long v;
+	int m;
+	errno = 0;
+	v = strtoul(tok, &end, 10);
+	if (errno || *end || !*tok || tok[0] == '-' || tok[0] == '+')
+		input_error("%s:%u: '%s' is not a mote id", path, line, tok);
+	m = v <= 65534 ? mote_index_of((unsigned)v) : -1;
+	if (m < 0)
+		input_error("%s:%u: mote %s is not in this simulation", path, line, tok);
+	return m;
+}
+
+static void load_topology(const char *path)
+{
+	FILE *f = fopen(path, "r");
+	char *line = NULL;
+	size_t cap = 0;
+	unsigned lineno = 0;
+	if (!f)
+		input_error("cannot read topology %s: %s", path, strerror(errno));
+	ch_clear_links(net.ch);
+	while (getline(&line, &cap, f) != -1) {
+		char *tok[5], *save = NULL, *hash = strchr(line, '#'), *t;
+		int n = 0, src, dst;
+		double v;
+		char *end;
+		lineno++;
+		if (hash)
+			*hash = 0;
+		for (t = strtok_r(line, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save))
+			tok[n < 5 ? n++ : 4] = t;
+		if (n == 0 || strcmp(tok[0], "noise") == 0)
+			continue;
+		if (strcmp(tok[0], "gain") != 0 && strcmp(tok[0], "loss") != 0)
+			input_error("%s:%u: unknown keyword '%s' (expected gain, loss or noise)", path, lineno, tok[0]);
+		if (n != 4)
+			input_error("%s:%u: '%s' takes SRC DST VALUE", path, lineno, tok[0]);
+		src = topology_mote(path, lineno, tok[1]);
+		dst = topology_mote(path, lineno, tok[2]);
+		errno = 0;
+		v = strtod(tok[3], &end);
+		if (errno || end == tok[3] || *end || !isfinite(v))
+			input_error("%s:%u: '%s' is not a number", path, lineno, tok[3]);
+		if (src == dst)
+			input_error("%s:%u: a link from mote %s to itself", path, lineno, tok[1]);
+		if (tok[0][0] == 'g') {
+			ch_set_gain(net.ch, src, dst, v);
+		} else {
+			if (v < 0.0 || v > 1.0)
+				input_error("%s:%u: loss %s outside [0, 1]", path, lineno, tok[3]);
+			if (!ch_has_link(net.ch, src, dst))
+				ch_set_gain(net.ch, src, dst, CH_DEFAULT_GAIN_DBM);
+			ch_set_loss(net.ch, src, dst, v);
+		}
+	}
+	free(line);
+	if (ferror(f))
+		input_error("cannot read topology %s: %s", path, strerror(errno));
+	fclose(f);
+}
+
+static int by_id(const void *a, const void *b)
+{
+	const struct mote *x = a, *y = b;
+	return (int)x->id - (int)y->id;
+}
+
+/* splitmix64, as the channel's */
+static double boot_random(uint64_t *s)
+{
+	uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+	z ^= z >> 31;
+	return (double)(z >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static double wall_clock(void)
+{
+	struct timeval tv;
+	gettimeofday(&tv, NULL);
+	return tv.tv_sec + tv.tv_usec / 1e6;
+}
+
+int main(int argc, char **argv)
+{
+	struct spec specs[MAX_MOTES];
+	int nspecs = 0, timing = 0, crashed = 0;
+	double seconds = 0.0, loss = -1.0, boot_spread = 0.0;
+	const char *topology = NULL, *serial_dir = NULL, *spi_trace = NULL, *reg_trace = NULL;
+	uint64_t seed = 1;
+	FILE *trace = NULL;
+	uint16_t ids[MAX_MOTES];
+	double start;
+
+	for (int i = 1; i < argc; i++) {
+		const char *a = argv[i], *v = NULL;
+		if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
+			help();
+			return 0;
+		}
+		if (strcmp(a, "--json") == 0) {
+			json = 1;
+			continue;
+		}
+		if (strcmp(a, "--timing") == 0) {
+			timing = 1;
+			continue;
+		}
+		if (strncmp(a, "--", 2) == 0 && strchr(a, '=') && strncmp(a, "--mote=", 7) != 0) {
+			usage_error("write the value of %.*s after a space", (int)(strchr(a, '=') - a), a);
+		}
+		if (strcmp(a, "--mote") != 0 && strcmp(a, "--seconds") != 0 && strcmp(a, "--topology") != 0 &&
+		    strcmp(a, "--loss") != 0 && strcmp(a, "--seed") != 0 && strcmp(a, "--serial-dir") != 0 &&
+		    strcmp(a, "--spi-trace") != 0 && strcmp(a, "--reg-trace") != 0 &&
+		    strcmp(a, "--boot-spread") != 0)
+			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
+		if (i + 1 >= argc)
+			usage_error("option %s needs a value", a);
+		v = argv[++i];
+		if (strcmp(a, "--mote") == 0) {
+			if (nspecs == MAX_MOTES)
+				usage_error("at most %d motes", MAX_MOTES);
+			parse_spec(v, &specs[nspecs++]);
+		} else if (strcmp(a, "--seconds") == 0) {
+			seconds = parse_real(a, v);
+			if (seconds <= 0.0)
+				usage_error("--seconds must be positive, not '%s'", v);
+			if (seconds > 1e6)
+				usage_error("--seconds %s is too long", v);
+		} else if (strcmp(a, "--topology") == 0) {
+			topology = v;
+		} else if (strcmp(a, "--loss") == 0) {
+			loss = parse_real(a, v);
+			if (loss < 0.0 || loss > 1.0)
+				usage_error("--loss %s is outside [0, 1]", v);
+		} else if (strcmp(a, "--seed") == 0) {
+			char *end;
+			if (!*v || *v == '-')
+				usage_error("--seed must be a whole number, not '%s'", v);
+			errno = 0;
+			seed = strtoull(v, &end, 10);
+			if (errno || *end)
+				usage_error("--seed must be a whole number, not '%s'", v);
+		} else if (strcmp(a, "--boot-spread") == 0) {
+			boot_spread = parse_real(a, v);
+			if (boot_spread < 0.0 || boot_spread > 1e6)
+				usage_error("--boot-spread %s must be 0 or more seconds", v);
+		} else if (strcmp(a, "--serial-dir") == 0) {
+			serial_dir = v;
+		} else if (strcmp(a, "--spi-trace") == 0) {
+			spi_trace = v;
+		} else {
+			reg_trace = v;
+		}
+	}
+	if (!nspecs)
+		usage_error("no --mote given");
+	if (seconds <= 0.0)
+		usage_error("no --seconds given");
+
+	/* motes, by id; ranges must not overlap */
+	for (int s = 0; s < nspecs; s++) {
+		for (int t = 0; t < s; t++)
+			if (specs[s].lo <= specs[t].hi && specs[t].lo <= specs[s].hi)
+				usage_error("--mote ids %u-%u and %u-%u overlap", specs[t].lo, specs[t].hi,
+					    specs[s].lo, specs[s].hi);
+		if (net.n + (int)(specs[s].hi - specs[s].lo + 1) > MAX_MOTES)
+			usage_error("at most %d motes", MAX_MOTES);
+		for (unsigned id = specs[s].lo; id <= specs[s].hi; id++)
+			net.motes[net.n++].id = (uint16_t)id;
+	}
+	avr_global_logger_set(quiet_logger);
+	{
+		int k = 0;
+		for (int s = 0; s < nspecs; s++) {
+			struct image *im = image_for(specs[s].image);
+			for (unsigned id = specs[s].lo; id <= specs[s].hi; id++)
+				net.motes[k++].image = im;
+		}
+	}
+	qsort(net.motes, net.n, sizeof(net.motes[0]), by_id);
+	{
+		/* boot times: uniform in [0, spread), drawn in id order */
+		uint64_t rng = seed ^ 0x626F6F7473707264ULL;
+		for (int i = 0; i < net.n; i++) {
+			net.motes[i].index = i;
+			ids[i] = net.motes[i].id;
+			net.motes[i].boot_cycle = (uint64_t)(boot_random(&rng) * boot_spread * (double)CPU_HZ);
+		}
+	}
+
+	if (spi_trace && !(trace = fopen(spi_trace, "w")))
+		input_error("cannot write %s: %s", spi_trace, strerror(errno));
+	if (reg_trace && !(net.reg_trace = fopen(reg_trace, "w")))
+		input_error("cannot write %s: %s", reg_trace, strerror(errno));
+	if (serial_dir) {
+		struct stat sb;
+		if (stat(serial_dir, &sb) != 0 && mkdir(serial_dir, 0777) != 0)
+			input_error("cannot make --serial-dir %s: %s", serial_dir, strerror(errno));
+		if (stat(serial_dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+			input_error("--serial-dir %s is not a directory", serial_dir);
+	}
+	net.ch = ch_new(net.n, ids, seed, trace);
+	if (!net.ch) {
+		fprintf(stderr, "%s: out of memory\n", prog);
+		return 1;
+	}
+	if (topology)
+		load_topology(topology);
+	if (loss >= 0.0)
+		ch_set_loss_all(net.ch, loss);
+	for (int i = 0; i < net.n; i++)
+		setup_mote(&net.motes[i], serial_dir);
+
+	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
+	simavr_error[0] = 0;
+	start = wall_clock();
+	for (uint64_t B = 0; B < net.limit;) {
+		B += CH_BYTE_CYCLES;
+		if (B > net.limit)
+			B = net.limit;
+		for (int i = 0; i < net.n; i++)
+			run_to(&net.motes[i], B);
+		ch_step(net.ch, B);
+	}
+	for (int i = 0; i < net.n; i++) {
+		struct mote *mo = &net.motes[i];
+		if (mo->state == MOTE_RUNNING)
+			ch_stop(net.ch, i, mo->avr->cycle);
+	}
+	ch_finish(net.ch, net.limit);
+	for (int i = 0; i < net.n; i++)
+		finish_mote(&net.motes[i]);
+	if (timing)
+		fprintf(stderr, "wall_seconds: %.6f\n", wall_clock() - start);
+
+	{
+		uint64_t sent = 0, heard = 0, coll = 0, lost = 0, deaf = 0;
+		for (int i = 0; i < net.n; i++) {
+			const struct ch_stats *st = ch_stats(net.ch, i);
+			sent += st->frames_sent;
+			heard += st->frames_heard;
+			coll += st->missed_collision;
+			lost += st->missed_loss;
+			deaf += st->missed_not_listening;
+			if (net.motes[i].state == MOTE_CRASHED || net.motes[i].state == MOTE_FAILED)
+				crashed++;
+		}
+		out_begin();
+		out_u64("motes", (uint64_t)net.n);
+		out_double("seconds", seconds, 6);
+		out_u64("cycles", net.limit);
+		out_u64("frequency", CPU_HZ);
+		out_u64("seed", seed);
+		out_str("topology", topology ? topology : "all-to-all");
+		out_double("loss", loss < 0.0 ? 0.0 : loss, 6);
+		out_double("boot_spread", boot_spread, 6);
+		out_u64("frames_sent", sent);
+		out_u64("frames_heard", heard);
+		out_u64("frames_missed_collision", coll);
+		out_u64("frames_missed_loss", lost);
+		out_u64("frames_missed_not_listening", deaf);
+		out_u64("frames_in_flight", ch_frames_in_flight(net.ch));
+		out_u64("motes_crashed", (uint64_t)crashed);
+		out_motes_begin();
+		for (int i = 0; i < net.n; i++) {
+			out_mote_begin(&net.motes[i], i == 0);
+			report_mote(&net.motes[i]);
+			out_mote_end();
+		}
+		out_end();
+	}
+	fflush(stdout);
+	if (trace)
+		fclose(trace);
+	if (net.reg_trace)
+		fclose(net.reg_trace);
+	for (int i = 0; i < net.n; i++)
+		avr_terminate(net.motes[i].avr);
+	ch_free(net.ch);
+	return crashed ? EXIT_CRASH : 0;
+}
