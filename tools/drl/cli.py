@@ -225,7 +225,43 @@ def cmd_bench(args):
     if args.case in ("all", "lightgrid"):
         bench.lightgrid()
     if args.case in ("all", "radio-counter"):
-        bench.run(seconds=args.seconds, repeat=args.repeat)
+        bench.run(seconds=args.seconds or 3600, repeat=args.repeat)
+    if args.case == "chip":
+        from drl import chip
+        try:
+            chip.bench(seconds=args.seconds or 20)
+        except chip.ChipError as e:
+            fail(str(e))
+
+
+def non_negative_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("'%s' is not a number" % text)
+    if not v >= 0:
+        raise argparse.ArgumentTypeError("%s is negative" % text)
+    return v
+
+
+def cmd_chip(args):
+    """Mica2 firmware images on simulated chips (mica2-net), summarised per mote."""
+    from drl import chip, messages
+    try:
+        report = chip.simulate(args.mote, args.seconds, topology=args.topology, loss=args.loss,
+                               seed=args.seed, serial_dir=args.serial_dir, boot_spread=args.boot_spread)
+    except (chip.ChipError, messages.MessageError, OSError) as e:
+        fail(str(e))
+    if args.json:
+        json.dump(report, sys.stdout, indent=1)
+        print()
+    else:
+        for line in chip.summary_lines(report):
+            print(line)
+    for line in report["errors"]:
+        print("lightgrid: %s" % line, file=sys.stderr)
+    if report["exit_status"]:
+        sys.exit(1)
 
 
 def cmd_dump(args):
@@ -339,9 +375,27 @@ def parser():
     t.add_argument("--png", help="also draw the runs converged against iterations into this PNG")
     t.set_defaults(func=cmd_report)
 
-    b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes")
-    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter"), default="all")
-    b.add_argument("--seconds", type=positive(int), default=3600, help="simulated seconds per run")
+    c = sub.add_parser("chip", help="Mica2 firmware images on simulated chips (simavr, CC1000 model, "
+                                    "bit-level channel), summarised per mote")
+    c.add_argument("--mote", action="append", required=True, metavar="ID[-ID]=IMAGE",
+                   help="motes with node ids ID (or the range ID-ID) running IMAGE, an AVR ELF such as "
+                        "apps/<App>/build/mica2/main.exe; repeat for more")
+    c.add_argument("--seconds", type=positive(float), required=True, help="simulated seconds")
+    c.add_argument("--topology", help="a topology file (gain/loss lines); default: all-to-all at -60 dBm")
+    c.add_argument("--loss", type=probability, default=None, help="loss probability of every link")
+    c.add_argument("--seed", type=non_negative_int, default=1,
+                   help="seed of the channel's noise, loss, RSSI jitter and boot times")
+    c.add_argument("--boot-spread", type=non_negative_float, default=None, metavar="S",
+                   help="each mote boots at a random time within S seconds (default: all at once)")
+    c.add_argument("--serial-dir", help="keep each mote's UART0 bytes in DIR/mote-ID.bin")
+    c.add_argument("--json", action="store_true", help="print the report as JSON")
+    c.set_defaults(func=cmd_chip)
+
+    b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes; "
+                                     "chip: simulated seconds per wall second of mica2-net")
+    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip"), default="all")
+    b.add_argument("--seconds", type=positive(int), default=None,
+                   help="simulated seconds per run (default 3600; chip: 20)")
     b.add_argument("--repeat", type=positive(int), default=5, help="runs per case (median shown)")
     b.set_defaults(func=cmd_bench)
 
