@@ -59,6 +59,7 @@ implementation {
   Csma.RssiChannel -> HplCC1000RssiP.Rssi[RSSI_CHANNEL];
   Csma.RssiNoise -> HplCC1000RssiP.Rssi[RSSI_NOISE];
   Csma.cancelRssi -> HplCC1000RssiP.cancel;
+  Csma.rssiOff -> HplCC1000RssiP.off;
 
   Engine.HplCC1000Spi -> HplCC1000SpiP;
   Engine.CC1000Control -> Control;

@@ -9,7 +9,7 @@
  * channel is sampled on the RSSI (up to CC1K_MAX_RSSI_SAMPLES readings):
  * one reading above the clear threshold sends the frame; a preamble heard
  * during the backoff, or no clear reading, starts a congestion backoff of
- * 1-16 bytes, and so does any frame received meanwhile. With CCA off the
+ * 1-16 bytes; a frame received meanwhile pauses the count. With CCA off the
  * frame goes on the next byte, without backoff or sampling.
  *
  * While the radio is on and idle, the noise floor is sampled every
@@ -32,6 +32,7 @@ module CC1000CsmaP @safe() {
     interface ReadNow<uint16_t> as RssiChannel;
     interface ReadNow<uint16_t> as RssiNoise;
     async command void cancelRssi();
+    async command void rssiOff();
   }
 }
 implementation {
@@ -106,7 +107,7 @@ implementation {
       if (txPending)
         return EBUSY;
       state = S_OFF;
-      call cancelRssi();
+      call rssiOff();
       sampling = FALSE;
       call ByteRadio.off();
       call CC1000Control.off();
@@ -181,11 +182,15 @@ implementation {
     state = S_RX;
   }
 
+  /* A frame waiting through another's keeps what is left of its backoff,
+   * so that motes that waited through the same frame do not all start
+   * again from the same short window; one whose clear-channel reading the
+   * frame interrupted backs off anew. */
   async event void ByteRadio.rxDone() {
     if (state != S_RX)
       return;
     state = S_IDLE;
-    if (txPending)
+    if (txPending && backoff == 0)
       congestion();
   }
 

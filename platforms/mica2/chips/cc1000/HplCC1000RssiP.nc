@@ -2,19 +2,24 @@
 
 /* The CC1000's RSSI output on ADC0, referenced to AREF (the supply on a
  * Mica2): a higher reading is a weaker signal. One conversion at a time for
- * the radio's clients; the ADC is switched off between conversions, since
- * an enabled ADC keeps the MCU out of its deeper sleep modes. cancel()
- * drops the result of a conversion under way. */
+ * the radio's clients; cancel() drops the result of a conversion under way.
+ * The ADC stays enabled from the first reading until off(): a conversion
+ * then takes 13 ADC clocks (113 us) instead of the 25 of a cold start, which
+ * narrows the window in which two motes' clear-channel readings miss each
+ * other's carrier. The radio calls off() when it stops listening, since an
+ * enabled ADC keeps the MCU out of its deeper sleep modes. */
 module HplCC1000RssiP @safe() {
   provides interface ReadNow<uint16_t> as Rssi[uint8_t client];
   provides async command void cancel();
+  provides async command void off();
 }
 implementation {
   enum {
     /* ADC clock 7.3728 MHz / 64 = 115 kHz, within the 50-200 kHz the
      * ADC needs for full resolution; a conversion from cold takes 25 ADC
      * clocks, 217 us. */
-    ADC_START = _BV(ADEN) | _BV(ADSC) | _BV(ADIE) | _BV(ADPS2) | _BV(ADPS1),
+    ADC_ON = _BV(ADEN) | _BV(ADPS2) | _BV(ADPS1),
+    ADC_START = ADC_ON | _BV(ADSC) | _BV(ADIE),
   };
 
   uint8_t current;   /* the client + 1 while a conversion runs, else 0 */
@@ -31,6 +36,10 @@ implementation {
   }
 
   async command void cancel() {
+    atomic current = 0;
+  }
+
+  async command void off() {
     atomic {
       current = 0;
       ADCSRA = 0;
@@ -41,7 +50,7 @@ implementation {
     uint8_t client = current;
     uint16_t value = ADCL;
     value |= (uint16_t)ADCH << 8;
-    ADCSRA = 0;
+    ADCSRA = ADC_ON;
     current = 0;
     if (client)
       signal Rssi.readDone[client - 1](SUCCESS, value);
