@@ -97,8 +97,8 @@ implementation {
    * multiple of the reference (FREQ_A + 8192 a multiple of 8192), which
    * keeps the synthesizer's fractional spurs out of the channel. Of the
    * references the PLL allows (REFDIV 6..14) the one that lands the LO
-   * nearest the wanted one is taken. The transmitter's low tone is the
-   * channel minus half the FSK separation, on the same reference. */
+   * nearest the wanted one is taken. The transmitter's tones sit half the
+   * FSK separation either side of the channel the receiver got. */
   command uint32_t CC1000Control.tuneManual(uint32_t hz) {
     uint32_t lo = hz + CC1K_IF_HZ, bestError = 0xFFFFFFFFUL, bestLo = 0, bestHalfSteps = 0;
     uint32_t freqA, freqB;
@@ -122,7 +122,7 @@ implementation {
       }
     }
     freqA = (bestHalfSteps - 1) * 8192;
-    freqB = word(hz - CC1K_FSK_SEPARATION_HZ / 2, bestRefdiv) - 8192;
+    freqB = word(bestLo - CC1K_IF_HZ - CC1K_FSK_SEPARATION_HZ / 2, bestRefdiv) - 8192;
     fsep = (uint16_t)word(CC1K_FSK_SEPARATION_HZ, bestRefdiv);
 
     regs[0] = (uint8_t)(freqA >> 16); regs[1] = (uint8_t)(freqA >> 8); regs[2] = (uint8_t)freqA;
