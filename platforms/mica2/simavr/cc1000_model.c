@@ -64,21 +64,31 @@ static int freq_set(const struct cc1000 *cc)
 	return (cc->reg[CC_MAIN] & CC_MAIN_F_REG) ? 1 : 0;
 }
 
-double cc_rx_frequency(const struct cc1000 *cc)
+double cc_rx_frequency_of(const struct cc1000 *cc, int set)
 {
 	double ref = reference_hz(cc);
 	if (ref == 0.0)
 		return 0.0;
-	return ref * (freq_word(cc, freq_set(cc)) + 8192.0) / 16384.0 - CC_IF_HZ;
+	return ref * (freq_word(cc, set) + 8192.0) / 16384.0 - CC_IF_HZ;
 }
 
-double cc_tx_frequency(const struct cc1000 *cc)
+double cc_tx_frequency_of(const struct cc1000 *cc, int set)
 {
 	double ref = reference_hz(cc);
 	unsigned fsep = ((unsigned)cc->reg[CC_FSEP1] << 8 | cc->reg[CC_FSEP0]) & 0x7FF;
 	if (ref == 0.0)
 		return 0.0;
-	return ref * (freq_word(cc, freq_set(cc)) + fsep / 2.0 + 8192.0) / 16384.0;
+	return ref * (freq_word(cc, set) + fsep / 2.0 + 8192.0) / 16384.0;
+}
+
+double cc_rx_frequency(const struct cc1000 *cc)
+{
+	return cc_rx_frequency_of(cc, freq_set(cc));
+}
+
+double cc_tx_frequency(const struct cc1000 *cc)
+{
+	return cc_tx_frequency_of(cc, freq_set(cc));
 }
 
 int cc_modem_modelled(const struct cc1000 *cc)

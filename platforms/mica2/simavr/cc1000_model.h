@@ -145,6 +145,10 @@ void cc_finish(struct cc1000 *cc, uint64_t now);
 int cc_mode_of(uint8_t main);
 /* RX channel and TX centre frequency in Hz from the current registers and
  * F_REG; 0 when REFDIV is 0. */
+/* The channel a receiver on register set 0 (A) or 1 (B) hears, and the
+ * centre of the two tones a transmitter on that set sends. */
+double cc_rx_frequency_of(const struct cc1000 *cc, int set);
+double cc_tx_frequency_of(const struct cc1000 *cc, int set);
 double cc_rx_frequency(const struct cc1000 *cc);
 double cc_tx_frequency(const struct cc1000 *cc);
 int cc_modem_modelled(const struct cc1000 *cc);

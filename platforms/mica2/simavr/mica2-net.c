@@ -930,8 +930,9 @@ static void report_mote(const struct mote *mo)
 	out_u64("radio_register_writes", cc->writes);
 	out_u64("radio_register_reads", cc->reads);
 	out_u64("radio_calibrations", cc->calibrations);
-	out_double("radio_rx_frequency_hz", cc_rx_frequency(cc), 0);
-	out_double("radio_tx_frequency_hz", cc_tx_frequency(cc), 0);
+	/* As TinyOS programs them: receive on set A, transmit on set B. */
+	out_double("radio_rx_frequency_hz", cc_rx_frequency_of(cc, 0), 0);
+	out_double("radio_tx_frequency_hz", cc_tx_frequency_of(cc, 1), 0);
 	for (int a = 0; a < CC_NREGS; a++) {
 		if (!cc_valid_address((uint8_t)a))
 			continue;
