@@ -36,18 +36,23 @@ def make(app, *goals, env=None):
 
 
 class Build:
-    def __init__(self, app, done):
+    def __init__(self, app, done, builddir):
         self.stdout = done.stdout
         self.stderr = done.stderr
-        self.elf = os.path.join(APPS, app, "build", "mica2", "main.exe")
+        self.elf = os.path.join(APPS, app, builddir, "mica2", "main.exe")
 
 
-def build_mica2(app):
-    """`make mica2` in apps/<app>: its output, and where main.exe is."""
-    done = make(app, "mica2")
+def build_mica2(app, builddir=None, cflags=""):
+    """`make mica2` in apps/<app> (into its BUILDDIR, with CFLAGS, when given):
+    its output, and where main.exe is."""
+    words = ["BUILDDIR=" + builddir] if builddir else []
+    if cflags:
+        words.append("CFLAGS=" + cflags)
+    done = make(app, "mica2", *words)
     if done.returncode != 0:
-        raise RuntimeError("make mica2 in apps/%s failed:\n%s%s" % (app, done.stdout, done.stderr))
-    return Build(app, done)
+        raise RuntimeError("make mica2 %s in apps/%s failed:\n%s%s"
+                           % (" ".join(words), app, done.stdout, done.stderr))
+    return Build(app, done, builddir or "build")
 
 
 def build_harness():

@@ -5,7 +5,9 @@
  * TinyOS's RadioCountToLeds does; it reports its tallies over serial.
  * Build options: -DRADIO_COUNT_DEST=N sends each counter to mote N alone
  * (a unicast, acknowledged by the link layer: `acked` counts the acks);
- * -DRADIO_COUNT_PERIOD_MS=0 makes a mote that only listens. */
+ * -DRADIO_COUNT_PERIOD_MS=0 makes a mote that only listens;
+ * -DRADIO_COUNT_LIMIT=N stops sending after N counters, so that the reports
+ * that follow hold final tallies. */
 
 enum {
   AM_RADIO_COUNT_MSG = 6,
@@ -18,6 +20,10 @@ enum {
 
 #ifndef RADIO_COUNT_DEST
 #define RADIO_COUNT_DEST AM_BROADCAST_ADDR
+#endif
+
+#ifndef RADIO_COUNT_LIMIT
+#define RADIO_COUNT_LIMIT 0   /* no limit */
 #endif
 
 #ifndef RADIO_COUNT_REPORT_MS

@@ -52,6 +52,10 @@ implementation {
 
   event void CountTimer.fired() {
     radio_count_msg_t* m;
+    if (RADIO_COUNT_LIMIT && counter >= RADIO_COUNT_LIMIT) {
+      call CountTimer.stop();
+      return;
+    }
     counter++;
     if (countBusy) {
       sendFailed++;
