@@ -13,6 +13,7 @@ import glob
 import json
 import os
 import re
+import statistics
 import subprocess
 import tempfile
 
@@ -31,9 +32,10 @@ class ChipError(RuntimeError):
     pass
 
 
-def _make(directory, what):
+def _make(directory, what, goal=None):
     try:
-        done = subprocess.run(["make", "-s", "-C", directory], capture_output=True, text=True)
+        done = subprocess.run(["make", "-s", "-C", directory] + ([goal] if goal else []),
+                              capture_output=True, text=True)
     except FileNotFoundError:
         raise ChipError("cannot run make: not installed?")
     if done.returncode != 0:
@@ -97,16 +99,16 @@ def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_t
 # --- serial reports ------------------------------------------------------------------
 
 def app_of(image):
-    """apps/<App> for an image built at apps/<App>/build/mica2/..., else None."""
+    """apps/<App> for an image built under apps/<App>/build/ (build/mica2/main.exe,
+    or a variant's build/<name>/mica2/main.exe), else None."""
     image = os.path.abspath(image)
     apps = os.path.join(paths.ROOT, "apps") + os.sep
     if not image.startswith(apps):
         return None
     rel = image[len(apps):].split(os.sep)
-    for i in range(len(rel) - 2):
-        if rel[i] == "build" and rel[i + 1] == "mica2":
-            return os.path.join(paths.ROOT, "apps", *rel[:i]) if i else None
-    return None
+    if "build" not in rel[1:] or "mica2" not in rel:
+        return None
+    return os.path.join(paths.ROOT, "apps", *rel[:rel.index("build", 1)])
 
 
 _classes = {}
@@ -222,23 +224,50 @@ def summary_lines(report):
 
 # --- speed ---------------------------------------------------------------------------
 
+RADIO_COUNTER = os.path.join(paths.ROOT, "apps", "tests", "RadioCounter")
+
+
+def image_sizes(elf):
+    """(ROM, RAM) bytes of an AVR image as TinyOS counts them: .text + .data, .data + .bss."""
+    try:
+        done = subprocess.run(["avr-size", "-A", elf], capture_output=True, text=True)
+    except FileNotFoundError:
+        raise ChipError("cannot run avr-size: binutils-avr not installed?")
+    if done.returncode != 0:
+        raise ChipError(done.stderr.strip() or "avr-size failed on %s" % elf)
+    size = {}
+    for line in done.stdout.splitlines():
+        fields = line.split()
+        if len(fields) >= 2 and fields[0].startswith(".") and fields[1].isdigit():
+            size[fields[0]] = int(fields[1])
+    return (size.get(".text", 0) + size.get(".data", 0), size.get(".data", 0) + size.get(".bss", 0))
+
+
 def bench(seconds=20.0, cases=(2, 6, 20), out=print):
-    """Simulated seconds per wall second (the harness's own clock, so process
-    start-up is not counted) for N motes of the CC1000 test firmware in RX,
-    listening (one SPI interrupt per byte time each), and for one sender
-    among N - 1 listeners."""
-    fw = build_test_firmware()
+    """RadioCounter for mica2 (every mote broadcasts 4 frames a second and
+    listens the rest of the time) on N chips booted within the first second:
+    its ROM and RAM, simulated seconds per wall second (the harness's own
+    clock, so process start-up is not counted), and per mote (the median
+    over the motes) the CPU duty cycle, the time in each radio mode and the
+    deepest stack."""
+    _make(RADIO_COUNTER, "RadioCounter for mica2", goal="mica2")
+    elf = os.path.join(RADIO_COUNTER, "build", "mica2", "main.exe")
+    rom, ram = image_sizes(elf)
+    out("radio_counter_mica2_rom_bytes: %d" % rom)
+    out("radio_counter_mica2_ram_bytes: %d" % ram)
     for n in cases:
-        listen = run(["1-%d=%s" % (n, fw["rx"])], seconds, timing=True)
-        wall = listen["wall_seconds"]
-        name = "chip_%d_motes_listening" % n
+        r = run(["1-%d=%s" % (n, elf)], seconds, timing=True, boot_spread=1.0)
+        motes = r["per_mote"]
+        name = "chip_radio_counter_%d_motes" % n
         out("%s_sim_seconds: %g" % (name, seconds))
-        out("%s_wall_seconds: %.3f" % (name, wall))
-        out("%s_sim_to_wall: %.2f" % (name, seconds / wall))
-        busy = run(["1=%s" % fw["tx"], "2-%d=%s" % (n, fw["rx"])], seconds, timing=True)
-        wall = busy["wall_seconds"]
-        name = "chip_%d_motes_one_sending" % n
-        out("%s_frames_heard: %d" % (name, busy["frames_heard"]))
-        out("%s_wall_seconds: %.3f" % (name, wall))
-        out("%s_sim_to_wall: %.2f" % (name, seconds / wall))
-    out("firmware: tests/c/avr/cc1000_test.c (rx role listening; tx role sends every 100 byte times)")
+        out("%s_wall_seconds: %.3f" % (name, r["wall_seconds"]))
+        out("%s_sim_to_wall: %.2f" % (name, seconds / r["wall_seconds"]))
+        out("%s_frames_sent: %d" % (name, r["frames_sent"]))
+        out("%s_frames_heard: %d" % (name, r["frames_heard"]))
+        out("%s_cpu_duty_cycle: %.4f" % (name, statistics.median(m["cpu_duty_cycle"] for m in motes)))
+        for mode in RADIO_MODES:
+            share = statistics.median(m["radio_%s_cycles" % mode] / m["cycles"] for m in motes)
+            out("%s_radio_%s_share: %.5f" % (name, mode, share))
+        out("%s_stack_max_bytes: %d" % (name, max(m["stack_max_bytes"] for m in motes)))
+    out("figures: RadioCounter (apps/tests/RadioCounter), motes booted within 1 s, %g s simulated; "
+        "per-mote figures are medians over the motes" % seconds)

@@ -226,7 +226,7 @@ def cmd_bench(args):
         bench.lightgrid()
     if args.case in ("all", "radio-counter"):
         bench.run(seconds=args.seconds or 3600, repeat=args.repeat)
-    if args.case == "chip":
+    if args.case in ("all", "chip"):
         from drl import chip
         try:
             chip.bench(seconds=args.seconds or 20)
