@@ -121,6 +121,26 @@ def decode_frame(burst):
             "crc_ok": len(crc) == 2 and crc[0] | crc[1] << 8 == crc16(header + payload)}
 
 
+def test_bad_crc_and_over_long_frames_are_dropped(images, tmp_path):
+    """A bare-C sender cycles through a good RadioCounter frame, the same with
+    its CRC broken, and one whose length byte says 200: the RadioCounter
+    mote counts exactly the good ones, and writing past its receive buffer
+    would have shown as a crash or a stopped count."""
+    mixed = chip.build_test_firmware()["mixed"]
+    trace = tmp_path / "spi.txt"
+    report, counters = net(["1=%s" % mixed, "2=%s" % images["listen"]], 12, tmp_path, reports=False,
+                           spi_trace=str(trace))
+    assert per_mote(report)[2]["stop"] == "running"
+    starts = [int(line.split()[2]) for line in trace.read_text().splitlines()]
+    assert len(starts) >= 30
+    # RadioCounter reports every 10,240 binary ms, i.e. at 10 s: the good
+    # frames (every third, from the first) sent by then.
+    report_cycle = 10 * m2.CPU_HZ
+    good = sum(1 for i, c in enumerate(starts) if i % 3 == 0 and c < report_cycle)
+    assert good - 1 <= counters[2]["received"] <= good, (counters[2]["received"], good)
+    assert counters[2]["last_source"] == 1
+
+
 # --- link-layer acks --------------------------------------------------------------------
 
 def test_unicast_acked_when_the_receiver_hears(images, tmp_path):

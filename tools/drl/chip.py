@@ -50,10 +50,11 @@ def build():
 
 
 def build_test_firmware():
-    """The bare-C CC1000 test firmware of tests/c/avr, by role (tx, rx, crash, stack, badmodem)."""
+    """The bare-C CC1000 test firmware of tests/c/avr, by role (tx, rx, crash, stack,
+    badmodem, mixed)."""
     _make(TEST_FIRMWARE_DIR, "the CC1000 test firmware")
     return {role: os.path.join(TEST_FIRMWARE_DIR, "build", "cc1000_%s.elf" % role)
-            for role in ("tx", "rx", "crash", "stack", "badmodem")}
+            for role in ("tx", "rx", "crash", "stack", "badmodem", "mixed")}
 
 
 def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_trace=None,

@@ -26,7 +26,9 @@
  *   first) and 3 flush bytes; then back to RX. Its SPI interrupt reads SPDR
  *   again after writing the next byte, and counts the times that second read
  *   differs from the first. `tx seq=N spi_rereads_differ=K` per frame; at
- *   most TX_FRAMES frames (0: no limit).
+ *   most TX_FRAMES frames (0: no limit). With -DTX_MIXED (role "mixed") the
+ *   frames cycle through a RadioCounter frame (length 2, type 6, the sequence
+ *   number), the same with a broken CRC, and one whose length byte is 200.
  * ROLE_RX (-DROLE_RX): inverts every received byte, counts preamble bytes,
  *   searches the sync word at any bit offset, de-shifts the frame, checks
  *   its CRC and writes
@@ -490,10 +492,20 @@ static void send_frame(uint16_t seq)
 {
 	uint8_t n = 0, h;
 	uint16_t crc = 0, src = TOS_NODE_ID;
+#if defined(TX_MIXED)
+	/* A RadioCounter frame (type 6, a 2-byte counter), then the same with
+	 * its CRC broken, then one whose length byte says 200 (the MTU is 28). */
+	uint8_t kind = seq % 3;
+	uint8_t body[7 + 2] = {
+		0xFF, 0xFF, (uint8_t)(src >> 8), (uint8_t)src, kind == 2 ? 200 : 2, 0x22, 6,
+		(uint8_t)(seq >> 8), (uint8_t)seq,
+	};
+#else
 	uint8_t body[7 + 4] = {
 		0xFF, 0xFF, (uint8_t)(src >> 8), (uint8_t)src, 4, 0x22, 6,
 		(uint8_t)(seq >> 8), (uint8_t)seq, 0x7E, 0x5A,
 	};
+#endif
 	for (h = 0; h < PREAMBLE; h++)
 		tx_buf[n++] = 0xAA;
 	tx_buf[n++] = 0x33;
@@ -502,6 +514,10 @@ static void send_frame(uint16_t seq)
 		tx_buf[n++] = body[h];
 		crc = crc_byte(crc, body[h]);
 	}
+#if defined(TX_MIXED)
+	if (kind == 1)
+		crc ^= 0x0100;
+#endif
 	tx_buf[n++] = (uint8_t)crc;
 	tx_buf[n++] = (uint8_t)(crc >> 8);
 	while (n < sizeof(tx_buf))
