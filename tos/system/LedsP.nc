@@ -7,14 +7,16 @@ module LedsP @safe() {
   uses interface GeneralIO as Led2;
 }
 implementation {
+  /* Each pin is driven high (dark) before it becomes an output, so no LED
+   * flashes for the few cycles in between. */
   command error_t Init.init() {
     atomic {
-      call Led0.makeOutput();
-      call Led1.makeOutput();
-      call Led2.makeOutput();
       call Led0.set();
       call Led1.set();
       call Led2.set();
+      call Led0.makeOutput();
+      call Led1.makeOutput();
+      call Led2.makeOutput();
     }
     return SUCCESS;
   }
