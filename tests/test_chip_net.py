@@ -313,6 +313,24 @@ def test_leds_and_power_save_with_blink(tmp_path):
     assert n.mote(1, "radio_power_down_cycles") == n.mote(1, "cycles")
 
 
+def test_led_trace_has_blinks_timing(tmp_path):
+    """Led0, Led1, Led2 toggle every 250, 500, 1000 binary ms (1.8, 3.6 and
+    7.2 million cycles), in step, and never flash at boot."""
+    blink = m2.build_mica2("Blink").elf
+    trace = tmp_path / "leds.txt"
+    net(motes("2=%s" % blink) + ["--seconds", "4.1", "--led-trace", trace], tmp_path)
+    changes = {0: [], 1: [], 2: []}
+    for line in trace.read_text().splitlines():
+        kind, mote, cycle, led, state = line.split()
+        assert kind == "led:" and mote == "2"
+        changes[int(led)].append((int(cycle), state))
+    for led, period in ((0, 1800000), (1, 3600000), (2, 7200000)):
+        cycles = [c for c, _ in changes[led]]
+        assert [s for _, s in changes[led]][:2] == ["on", "off"]
+        assert len(cycles) >= 4 * 1800000 // period
+        assert all(b - a == period for a, b in zip(cycles, cycles[1:]))
+
+
 # --- failures ----------------------------------------------------------------------
 
 def test_crash_is_reported_and_the_others_run_on(fw, tmp_path):

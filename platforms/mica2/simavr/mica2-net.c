@@ -6,7 +6,7 @@
  *
  *   mica2-net --mote ID[-ID]=IMAGE ... --seconds S [--topology F] [--loss P]
  *             [--seed N] [--boot-spread S] [--serial-dir D] [--spi-trace F]
- *             [--reg-trace F] [--json]
+ *             [--reg-trace F] [--led-trace F] [--json]
  *
  * Each mote gets its node id patched into the flash image of .data before it
  * starts (the initial values of TOS_NODE_ID and ActiveMessageAddressC__addr,
@@ -168,6 +168,7 @@ static struct {
 	int nimages;
 	struct channel *ch;
 	FILE *reg_trace;
+	FILE *led_trace;
 	uint64_t limit;
 } net;
 
@@ -221,6 +222,8 @@ static void help(void)
 	       "                      bursts that put none on the air, as in calibration, left out)\n"
 	       "  --reg-trace F       write every CC1000 register access as\n"
 	       "                      `reg: ID CYCLE write|read ADDR VALUE` (hex)\n"
+	       "  --led-trace F       write every LED change as `led: ID CYCLE INDEX on|off`\n"
+	       "                      (Led0 red PA2, Led1 green PA1, Led2 yellow PA0)\n"
 	       "  --json              print one JSON document instead of `name: value` lines\n"
 	       "  --timing            print the wall time of the simulation on stderr\n"
 	       "  -h, --help          this text\n"
@@ -441,6 +444,8 @@ static void led_update(struct mote *mo)
 		mo->lit[i] = lit;
 		mo->lit_since[i] = now;
 		mo->led_changes[i]++;
+		if (net.led_trace)
+			fprintf(net.led_trace, "led: %u %" PRIu64 " %d %s\n", mo->id, now, i, lit ? "on" : "off");
 	}
 }
 
@@ -1117,6 +1122,7 @@ int main(int argc, char **argv)
 	int nspecs = 0, timing = 0, crashed = 0;
 	double seconds = 0.0, loss = -1.0, boot_spread = 0.0;
 	const char *topology = NULL, *serial_dir = NULL, *spi_trace = NULL, *reg_trace = NULL;
+	const char *led_trace = NULL;
 	uint64_t seed = 1;
 	FILE *trace = NULL;
 	uint16_t ids[MAX_MOTES];
@@ -1142,6 +1148,7 @@ int main(int argc, char **argv)
 		if (strcmp(a, "--mote") != 0 && strcmp(a, "--seconds") != 0 && strcmp(a, "--topology") != 0 &&
 		    strcmp(a, "--loss") != 0 && strcmp(a, "--seed") != 0 && strcmp(a, "--serial-dir") != 0 &&
 		    strcmp(a, "--spi-trace") != 0 && strcmp(a, "--reg-trace") != 0 &&
+		    strcmp(a, "--led-trace") != 0 &&
 		    strcmp(a, "--boot-spread") != 0)
 			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
 		if (i + 1 >= argc)
@@ -1179,6 +1186,8 @@ int main(int argc, char **argv)
 			serial_dir = v;
 		} else if (strcmp(a, "--spi-trace") == 0) {
 			spi_trace = v;
+		} else if (strcmp(a, "--led-trace") == 0) {
+			led_trace = v;
 		} else {
 			reg_trace = v;
 		}
@@ -1223,6 +1232,8 @@ int main(int argc, char **argv)
 		input_error("cannot write %s: %s", spi_trace, strerror(errno));
 	if (reg_trace && !(net.reg_trace = fopen(reg_trace, "w")))
 		input_error("cannot write %s: %s", reg_trace, strerror(errno));
+	if (led_trace && !(net.led_trace = fopen(led_trace, "w")))
+		input_error("cannot write %s: %s", led_trace, strerror(errno));
 	if (serial_dir) {
 		struct stat sb;
 		if (stat(serial_dir, &sb) != 0 && mkdir(serial_dir, 0777) != 0)
@@ -1305,6 +1316,8 @@ int main(int argc, char **argv)
 		fclose(trace);
 	if (net.reg_trace)
 		fclose(net.reg_trace);
+	if (net.led_trace)
+		fclose(net.led_trace);
 	for (int i = 0; i < net.n; i++)
 		avr_terminate(net.motes[i].avr);
 	ch_free(net.ch);
