@@ -10,16 +10,18 @@ configuration ActiveMessageC {
   }
 }
 implementation {
-  components SimActiveMessageP, ActiveMessageAddressC, MainC;
+  components SimActiveMessageP, new AMHeaderP(TRUE) as Header, ActiveMessageAddressC, MainC;
 
   MainC.SoftwareInit -> SimActiveMessageP;
-  SimActiveMessageP.ActiveMessageAddress -> ActiveMessageAddressC;
+  SimActiveMessageP.Packet -> Header;
+  SimActiveMessageP.AMPacket -> Header;
+  Header.ActiveMessageAddress -> ActiveMessageAddressC;
 
   SplitControl = SimActiveMessageP;
   AMSend = SimActiveMessageP;
   Receive = SimActiveMessageP.Receive;
   Snoop = SimActiveMessageP.Snoop;
-  Packet = SimActiveMessageP;
-  AMPacket = SimActiveMessageP;
+  Packet = Header;
+  AMPacket = Header;
   PacketAcknowledgements = SimActiveMessageP;
 }

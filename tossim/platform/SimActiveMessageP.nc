@@ -1,3 +1,4 @@
+#include "AMHeader.h"
 #include "sim_radio.h"
 
 /* The AM layer over the simulator's packet radio. Receive gets frames for
@@ -10,13 +11,15 @@ module SimActiveMessageP @safe() {
     interface AMSend[am_id_t id];
     interface Receive[am_id_t id];
     interface Receive as Snoop[am_id_t id];
-    interface Packet;
-    interface AMPacket;
     interface PacketAcknowledgements;
   }
-  uses interface ActiveMessageAddress;
+  uses interface Packet;
+  uses interface AMPacket;
 }
 implementation {
+  /* AMHeaderP reads this link layer's header as an am_header_t. */
+  enum { HEADER_IS_AM_HEADER = 1 / (sizeof(tossim_header_t) == sizeof(am_header_t)) };
+
   enum { S_OFF, S_STARTING, S_ON, S_STOPPING };
 
   uint8_t state;
@@ -143,35 +146,10 @@ implementation {
     return call Packet.getPayload(m, len);
   }
 
-  command void Packet.clear(message_t* msg) { memset(msg, 0, sizeof(message_t)); }
-  command uint8_t Packet.payloadLength(message_t* msg) { return getHeader(msg)->length; }
-  command void Packet.setPayloadLength(message_t* msg, uint8_t len) { getHeader(msg)->length = len; }
-  command uint8_t Packet.maxPayloadLength() { return TOSH_DATA_LENGTH; }
-  command void* Packet.getPayload(message_t* msg, uint8_t len) {
-    return len <= TOSH_DATA_LENGTH ? (void*)msg->data : NULL;
-  }
-
-  command am_addr_t AMPacket.address() { return call ActiveMessageAddress.amAddress(); }
-  command am_addr_t AMPacket.destination(message_t* m) { return getHeader(m)->dest; }
-  command am_addr_t AMPacket.source(message_t* m) { return getHeader(m)->src; }
-  command void AMPacket.setDestination(message_t* m, am_addr_t a) { getHeader(m)->dest = a; }
-  command void AMPacket.setSource(message_t* m, am_addr_t a) { getHeader(m)->src = a; }
-  command bool AMPacket.isForMe(message_t* m) {
-    am_addr_t dest = getHeader(m)->dest;
-    return dest == call AMPacket.address() || dest == AM_BROADCAST_ADDR;
-  }
-  command am_id_t AMPacket.type(message_t* m) { return getHeader(m)->type; }
-  command void AMPacket.setType(message_t* m, am_id_t t) { getHeader(m)->type = t; }
-  command am_group_t AMPacket.group(message_t* m) { return getHeader(m)->group; }
-  command void AMPacket.setGroup(message_t* m, am_group_t g) { getHeader(m)->group = g; }
-  command am_group_t AMPacket.localGroup() { return call ActiveMessageAddress.amGroup(); }
-
   /* The CC1000 link layer acknowledges every unicast frame. */
   async command error_t PacketAcknowledgements.requestAck(message_t* m) { return SUCCESS; }
   async command error_t PacketAcknowledgements.noAck(message_t* m) { return FAIL; }
   async command bool PacketAcknowledgements.wasAcked(message_t* m) { return getMetadata(m)->ack; }
-
-  async event void ActiveMessageAddress.changed() { }
 
   default event message_t* Receive.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
   default event message_t* Snoop.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }

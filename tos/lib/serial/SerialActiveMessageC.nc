@@ -12,17 +12,19 @@ configuration SerialActiveMessageC {
 }
 implementation {
   components SerialActiveMessageP as AM, SerialP, HdlcTranslateP, PlatformSerialC,
-    ActiveMessageAddressC;
+    new AMHeaderP(FALSE) as Header, ActiveMessageAddressC;
 
   SplitControl = SerialP;
   AMSend = AM;
   Receive = AM;
-  Packet = AM;
-  AMPacket = AM;
+  Packet = Header;
+  AMPacket = Header;
   PacketAcknowledgements = AM;
 
   AM.SerialFrame -> SerialP;
-  AM.ActiveMessageAddress -> ActiveMessageAddressC;
+  AM.Packet -> Header;
+  AM.AMPacket -> Header;
+  Header.ActiveMessageAddress -> ActiveMessageAddressC;
   SerialP.HdlcStream -> HdlcTranslateP;
   SerialP.UartStream -> PlatformSerialC;
   SerialP.UartControl -> PlatformSerialC;

@@ -1,3 +1,4 @@
+#include "AMHeader.h"
 #include "Serial.h"
 
 /* Active messages over the serial link (dispatch id 0). Unlike TinyOS 2.1.2,
@@ -8,16 +9,18 @@ module SerialActiveMessageP @safe() {
   provides {
     interface AMSend[am_id_t id];
     interface Receive[am_id_t id];
-    interface Packet;
-    interface AMPacket;
     interface PacketAcknowledgements;
   }
   uses {
     interface SerialFrame;
-    interface ActiveMessageAddress;
+    interface Packet;
+    interface AMPacket;
   }
 }
 implementation {
+  /* AMHeaderP reads this link layer's header as an am_header_t. */
+  enum { HEADER_IS_AM_HEADER = 1 / (sizeof(serial_header_t) == sizeof(am_header_t)) };
+
   message_t rxBuffer;
   message_t* rxMsg;        /* NULL until the first swap: rxBuffer */
   message_t* txMsg;
@@ -73,31 +76,9 @@ implementation {
     rxMsg = signal Receive.receive[hdr->type](rxMsg, rxMsg->data, hdr->length);
   }
 
-  command void Packet.clear(message_t* msg) { memset(getHeader(msg), 0, sizeof(serial_header_t)); }
-  command uint8_t Packet.payloadLength(message_t* msg) { return getHeader(msg)->length; }
-  command void Packet.setPayloadLength(message_t* msg, uint8_t len) { getHeader(msg)->length = len; }
-  command uint8_t Packet.maxPayloadLength() { return TOSH_DATA_LENGTH; }
-  command void* Packet.getPayload(message_t* msg, uint8_t len) {
-    return len <= TOSH_DATA_LENGTH ? (void*)msg->data : NULL;
-  }
-
-  command am_addr_t AMPacket.address() { return call ActiveMessageAddress.amAddress(); }
-  command am_addr_t AMPacket.destination(message_t* m) { return getHeader(m)->dest; }
-  command am_addr_t AMPacket.source(message_t* m) { return getHeader(m)->src; }
-  command void AMPacket.setDestination(message_t* m, am_addr_t a) { getHeader(m)->dest = a; }
-  command void AMPacket.setSource(message_t* m, am_addr_t a) { getHeader(m)->src = a; }
-  command bool AMPacket.isForMe(message_t* m) { return TRUE; }
-  command am_id_t AMPacket.type(message_t* m) { return getHeader(m)->type; }
-  command void AMPacket.setType(message_t* m, am_id_t t) { getHeader(m)->type = t; }
-  command am_group_t AMPacket.group(message_t* m) { return getHeader(m)->group; }
-  command void AMPacket.setGroup(message_t* m, am_group_t g) { getHeader(m)->group = g; }
-  command am_group_t AMPacket.localGroup() { return call ActiveMessageAddress.amGroup(); }
-
   async command error_t PacketAcknowledgements.requestAck(message_t* m) { return FAIL; }
   async command error_t PacketAcknowledgements.noAck(message_t* m) { return SUCCESS; }
   async command bool PacketAcknowledgements.wasAcked(message_t* m) { return FALSE; }
-
-  async event void ActiveMessageAddress.changed() { }
 
   default event void AMSend.sendDone[am_id_t id](message_t* m, error_t e) { }
   default event message_t* Receive.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }

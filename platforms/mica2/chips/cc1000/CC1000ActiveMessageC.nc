@@ -2,7 +2,7 @@
 
 /* The CC1000 radio stack, top to bottom:
  *
- *   CC1000ActiveMessageP   AM types, addresses, acks as TEP 116 has them
+ *   CC1000ActiveMessageP   AM types, acks as TEP 116 has them (AMHeaderP: addresses)
  *   CC1000CsmaP            power, backoff, clear-channel assessment, noise floor
  *   CC1000SendReceiveP     frames byte by byte in the SPI interrupt
  *   CC1000ControlP         tuning, calibration, power states
@@ -25,7 +25,8 @@ implementation {
   components CC1000ActiveMessageP as AM, CC1000CsmaP as Csma, CC1000SendReceiveP as Engine,
     CC1000ControlP as Control, CC1000SquelchP as Squelch,
     HplCC1000P, HplCC1000SpiP, HplCC1000RssiP, BusyWaitMicroC,
-    RandomC, new TimerMilliC() as SquelchTimer, ActiveMessageAddressC, MainC;
+    new AMHeaderP(TRUE) as Header, RandomC, new TimerMilliC() as SquelchTimer,
+    ActiveMessageAddressC, MainC;
 
   enum {
     RSSI_CHANNEL = unique("CC1000.Rssi"),
@@ -38,8 +39,8 @@ implementation {
   AMSend = AM;
   Receive = AM.Receive;
   Snoop = AM.Snoop;
-  Packet = AM;
-  AMPacket = AM;
+  Packet = Header;
+  AMPacket = Header;
   PacketAcknowledgements = AM;
 
   MainC.SoftwareInit -> Engine;
@@ -48,7 +49,9 @@ implementation {
 
   AM.SubSend -> Engine;
   AM.SubReceive -> Engine;
-  AM.ActiveMessageAddress -> ActiveMessageAddressC;
+  AM.Packet -> Header;
+  AM.AMPacket -> Header;
+  Header.ActiveMessageAddress -> ActiveMessageAddressC;
 
   Csma.ByteRadio -> Engine;
   Csma.CC1000Control -> Control;

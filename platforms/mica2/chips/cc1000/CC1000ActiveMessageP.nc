@@ -1,3 +1,4 @@
+#include "AMHeader.h"
 #include "CC1000Msg.h"
 
 /* Active messages over the CC1000 (TEP 116). Receive gets the frames for
@@ -9,17 +10,19 @@ module CC1000ActiveMessageP @safe() {
     interface AMSend[am_id_t id];
     interface Receive[am_id_t id];
     interface Receive as Snoop[am_id_t id];
-    interface Packet;
-    interface AMPacket;
     interface PacketAcknowledgements;
   }
   uses {
     interface Send as SubSend;
     interface Receive as SubReceive;
-    interface ActiveMessageAddress;
+    interface Packet;
+    interface AMPacket;
   }
 }
 implementation {
+  /* AMHeaderP reads this link layer's header as an am_header_t. */
+  enum { HEADER_IS_AM_HEADER = 1 / (sizeof(cc1000_header_t) == sizeof(am_header_t)) };
+
   command error_t AMSend.send[am_id_t id](am_addr_t addr, message_t* msg, uint8_t len) {
     cc1000_header_t* h = cc1k_header(msg);
     if (len > call Packet.maxPayloadLength())
@@ -55,36 +58,11 @@ implementation {
     return signal Snoop.receive[type](msg, payload, len);
   }
 
-  command void Packet.clear(message_t* msg) { memset(msg, 0, sizeof(message_t)); }
-  command uint8_t Packet.payloadLength(message_t* msg) { return cc1k_header(msg)->length; }
-  command void Packet.setPayloadLength(message_t* msg, uint8_t len) { cc1k_header(msg)->length = len; }
-  command uint8_t Packet.maxPayloadLength() { return TOSH_DATA_LENGTH; }
-  command void* Packet.getPayload(message_t* msg, uint8_t len) {
-    return len <= TOSH_DATA_LENGTH ? (void*)msg->data : NULL;
-  }
-
-  command am_addr_t AMPacket.address() { return call ActiveMessageAddress.amAddress(); }
-  command am_addr_t AMPacket.destination(message_t* m) { return cc1k_header(m)->dest; }
-  command am_addr_t AMPacket.source(message_t* m) { return cc1k_header(m)->source; }
-  command void AMPacket.setDestination(message_t* m, am_addr_t a) { cc1k_header(m)->dest = a; }
-  command void AMPacket.setSource(message_t* m, am_addr_t a) { cc1k_header(m)->source = a; }
-  command bool AMPacket.isForMe(message_t* m) {
-    am_addr_t dest = cc1k_header(m)->dest;
-    return dest == call AMPacket.address() || dest == AM_BROADCAST_ADDR;
-  }
-  command am_id_t AMPacket.type(message_t* m) { return cc1k_header(m)->type; }
-  command void AMPacket.setType(message_t* m, am_id_t t) { cc1k_header(m)->type = t; }
-  command am_group_t AMPacket.group(message_t* m) { return cc1k_header(m)->group; }
-  command void AMPacket.setGroup(message_t* m, am_group_t g) { cc1k_header(m)->group = g; }
-  command am_group_t AMPacket.localGroup() { return call ActiveMessageAddress.amGroup(); }
-
   async command error_t PacketAcknowledgements.requestAck(message_t* m) { return SUCCESS; }
   async command error_t PacketAcknowledgements.noAck(message_t* m) { return FAIL; }
   async command bool PacketAcknowledgements.wasAcked(message_t* m) {
     return (cc1k_metadata(m)->metadataBits & CC1K_ACKED) != 0;
   }
-
-  async event void ActiveMessageAddress.changed() { }
 
   default event message_t* Receive.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
   default event message_t* Snoop.receive[am_id_t id](message_t* m, void* p, uint8_t len) { return m; }
