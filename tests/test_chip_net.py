@@ -404,6 +404,48 @@ def test_bad_input_is_one_line_and_status_2(fw, tmp_path, args, named):
     assert done.stdout == ""
 
 
+@pytest.fixture(scope="module")
+def foreign_images(tmp_path_factory):
+    """Tiny AVR images the ATmega128 cannot run: one for another family
+    (atmega328p, avr5), one for the atmega2560 (avr6) and one for the
+    atmega128 itself, both with 150 KB of constants in flash (the latter
+    linked with a 256 KB text region)."""
+    d = tmp_path_factory.mktemp("foreign")
+    (d / "small.c").write_text("int main(void) { for (;;) ; }\n")
+    (d / "big.c").write_text(
+        "#include <avr/pgmspace.h>\n"
+        + "".join("const unsigned char big%d[30000] PROGMEM = { %d };\n" % (i, i) for i in range(5))
+        + "int main(void) { for (;;) ; }\n")
+    builds = {
+        "avr5": ["-mmcu=atmega328p", "small.c"],
+        "avr6_big": ["-mmcu=atmega2560", "big.c"],
+        "avr51_big": ["-mmcu=atmega128", "-Wl,--defsym=__TEXT_REGION_LENGTH__=256K", "big.c"],
+    }
+    out = {}
+    for name, args in builds.items():
+        out[name] = str(d / (name + ".elf"))
+        done = subprocess.run(["avr-gcc", "-Os", "-o", out[name]] + args, cwd=d, capture_output=True,
+                              text=True)
+        assert done.returncode == 0, done.stderr
+    return out
+
+
+@pytest.mark.parametrize("kind,named", [
+    ("avr5", "built for avr5, not for the ATmega128's avr51"),
+    ("avr6_big", "built for avr6"),
+    ("avr51_big", "needs 150"),
+])
+def test_images_the_atmega128_cannot_run_are_input_errors(fw, foreign_images, kind, named):
+    """libsimavr aborted (status 134, no message) on an image bigger than the
+    128 KB of flash, and ran another family's image as if it were one."""
+    image = foreign_images[kind]
+    done = m2.run([chip.HARNESS, "--mote", "1=%s" % fw["rx"], "--mote", "2=%s" % image, "--seconds", "0.1"])
+    assert done.returncode == 2, (done.returncode, done.stderr)
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and image in lines[0] and named in lines[0], done.stderr
+    assert done.stdout == ""
+
+
 def test_help(fw):
     done = m2.run([chip.HARNESS, "--help"])
     assert done.returncode == 0

@@ -86,6 +86,9 @@
 #define MAX_MOTES 256
 #define STACK_PAINT 0xC5
 #define SUPPLY_MV 3000
+#define FLASH_BYTES 131072		/* the ATmega128's 128 KB */
+#define AVR_MACH_MASK 0x7F		/* e_flags: EF_AVR_MACH */
+#define AVR_MACH_ATMEGA128 51		/* E_AVR_MACH_AVR51 */
 
 /* ATmega128 data-space addresses */
 #define A_SPCR 0x2D
@@ -199,7 +202,8 @@ static void input_error(const char *fmt, ...)
 static void help(void)
 {
 	printf("usage: %s --mote ID[-ID]=IMAGE ... --seconds S [options]\n"
-	       "Runs Mica2 firmware images (AVR ELF, e.g. build/mica2/main.exe) on simulated\n"
+	       "Runs Mica2 firmware images (AVR ELF built for the ATmega128, -mmcu=atmega128,\n"
+	       "at most 128 KB of flash; e.g. build/mica2/main.exe) on simulated\n"
 	       "ATmega128s (simavr, %llu Hz), one per node id, with a CC1000 radio model on\n"
 	       "each and a bit-level 19.2 kbit/s channel between them; prints what each did as\n"
 	       "`name: value` lines (`mote ID NAME: VALUE` per mote).\n"
@@ -263,19 +267,43 @@ static void quiet_logger(avr_t *avr, const int level, const char *fmt, va_list a
 	*q = 0;
 }
 
+/* The AVR architecture (the avr-gcc family) in e_flags & 0x7F; the ATmega128
+ * is avr51, and libsimavr runs another family's image on it as if it were
+ * one (a different vector table, RAM start and instruction set). */
+static const char *avr_arch_name(unsigned mach)
+{
+	static char buf[16];
+	switch (mach) {
+	case 100: return "avrtiny";
+	case 102: case 103: case 104: case 105: case 106: case 107:
+		snprintf(buf, sizeof(buf), "avrxmega%u", mach - 100);
+		return buf;
+	default:
+		snprintf(buf, sizeof(buf), "avr%u", mach);
+		return buf;
+	}
+}
+
 static void check_elf_header(const char *path)
 {
-	unsigned char h[20];
+	unsigned char h[52];
 	size_t n;
+	unsigned mach;
 	FILE *f = fopen(path, "rb");
 	if (!f)
 		input_error("cannot read image %s: %s", path, strerror(errno));
 	n = fread(h, 1, sizeof(h), f);
 	fclose(f);
-	if (n < sizeof(h) || memcmp(h, "\177ELF", 4) != 0)
+	if (n < 20 || memcmp(h, "\177ELF", 4) != 0)
 		input_error("image %s is not an ELF file", path);
 	if (h[18] != 83 || h[19] != 0)
 		input_error("image %s is an ELF file, but not for the AVR", path);
+	if (n < sizeof(h) || h[4] != 1 || h[5] != 1)
+		input_error("image %s is not a 32-bit little-endian ELF file, as AVR images are", path);
+	mach = h[36] & AVR_MACH_MASK;	/* e_flags, little-endian */
+	if (mach != AVR_MACH_ATMEGA128)
+		input_error("image %s is built for %s, not for the ATmega128's avr51 (-mmcu=%s)", path,
+			    avr_arch_name(mach), MCU);
 }
 
 static void load_image(struct image *im)
@@ -365,9 +393,29 @@ static void load_image(struct image *im)
 			input_error("image %s: no loadable segment holds .data", im->path);
 	}
 
+	/* What goes into flash (the segments loaded below the data space at
+	 * 0x800000) must fit: libsimavr aborts on a bigger image. */
+	if (elf_getphdrnum(e, &nph) == 0) {
+		uint64_t flash_end = im->code_end;
+		for (size_t i = 0; i < nph; i++) {
+			GElf_Phdr ph;
+			if (!gelf_getphdr(e, (int)i, &ph) || ph.p_type != PT_LOAD || !ph.p_filesz ||
+			    ph.p_paddr >= 0x800000)
+				continue;
+			if (ph.p_paddr + ph.p_filesz > flash_end)
+				flash_end = ph.p_paddr + ph.p_filesz;
+		}
+		if (flash_end > FLASH_BYTES)
+			input_error("image %s needs %" PRIu64 " bytes of flash; the ATmega128 has %u",
+				    im->path, flash_end, FLASH_BYTES);
+	}
+
 	memset(&im->fw, 0, sizeof(im->fw));
 	if (elf_read_firmware(im->path, &im->fw) != 0 || im->fw.flashsize == 0)
 		input_error("image %s has no program for the AVR", im->path);
+	if (im->fw.flashsize > FLASH_BYTES)
+		input_error("image %s needs %u bytes of flash; the ATmega128 has %u", im->path,
+			    (unsigned)im->fw.flashsize, FLASH_BYTES);
 	if (have_data && im->data_size) {
 		if (im->data_lma + im->data_size > im->fw.flashsize || !data_bytes || !data_bytes->d_buf ||
 		    data_bytes->d_size < im->data_size ||
