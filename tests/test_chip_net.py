@@ -5,7 +5,10 @@ The firmware is tests/c/avr/cc1000_test.c, bare C that drives the CC1000 only
 through the pins (configuration bus on PD4/PD6/PD7, CHP_OUT on PA6, SPI as
 slave, RSSI on ADC0) and reports over UART0 in text: a transmitter (tx), a
 receiver (rx), and firmware that crashes (crash: a jump past the program;
-stack: recursion into .bss). Runs are a few simulated seconds at most.
+stack: recursion into .bss), plus roles the fw fixture does not list (see
+role()): receivers with a brief stack overflow inside an interrupt handler
+(isrstack), a write just past .bss (overrun) and a .noinit array (noinit).
+Runs are a few simulated seconds at most.
 """
 
 import json
@@ -33,6 +36,22 @@ RX_LINE = re.compile(r"rx src=(\d+) dest=(\d+) len=(\d+) type=(\d+) seq=(\d+) of
 def fw():
     chip.build()
     return chip.build_test_firmware()
+
+
+def role(name):
+    """The test firmware of a role chip.build_test_firmware() does not list
+    (built with the others by the fw fixture)."""
+    return os.path.join(chip.TEST_FIRMWARE_DIR, "build", "cc1000_%s.elf" % name)
+
+
+def symbol(elf, name):
+    """The value of a symbol of an AVR image, data addresses without 0x800000."""
+    out = subprocess.run(["avr-nm", elf], capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        fields = line.split()
+        if len(fields) == 3 and fields[2] == name:
+            return int(fields[0], 16) & 0xFFFF
+    raise KeyError(name)
 
 
 def parse(stdout):
@@ -349,6 +368,43 @@ def test_crash_is_reported_and_the_others_run_on(fw, tmp_path):
     assert re.fullmatch(r"mica2-net: mote 1 crashed at cycle %d, pc 0x1e000: .*" % n.mote(1, "stop_cycle"),
                         errors[0])
     assert errors[1].startswith("mica2-net: mote 4 crashed at cycle %d, pc " % n.mote(4, "stop_cycle"))
+
+
+def test_brief_stack_overflow_inside_an_interrupt_is_a_crash(fw, tmp_path):
+    """The SPI interrupt's 50th byte calls a function whose frame takes SP 16
+    bytes below .bss and returns: over long before the step's end, when
+    SP was all the harness looked at, and the painted RAM just above .bss is
+    left as it was."""
+    n = net(motes("1=%s" % role("isrstack"), "2=%s" % fw["rx"]) + ["--seconds", "0.3"], tmp_path, expect=1)
+    end = symbol(role("isrstack"), "_end")
+    assert n.mote(1, "stop") == "crashed"
+    assert n.mote(1, "stop_reason").startswith("stack overflow into .bss (SP 0x%04x;" % (end - 16))
+    assert n.mote(1, "stack_lowest_sp") == end - 16 and n.mote(1, "bss_end") == end
+    deep = symbol(role("isrstack"), "deep")
+    assert deep <= int(n.mote(1, "stop_pc"), 16) < deep + 0x50     # inside the function
+    # the 50th byte interrupt: after the boot's reports, well within 0.1 s
+    assert 0.02 * CPU_HZ < n.mote(1, "stop_cycle") < 0.1 * CPU_HZ
+    assert n.mote(2, "stop") == "running"
+
+
+def test_write_just_above_bss_is_a_crash(fw, tmp_path):
+    n = net(motes("1=%s" % role("overrun")) + ["--seconds", "0.1"], tmp_path, expect=1)
+    assert n.mote(1, "stop") == "crashed"
+    assert n.mote(1, "stop_reason").startswith(
+        "the RAM just above .bss and .noinit (0x%04x) was overwritten" % symbol(role("overrun"), "_end"))
+    assert "mote 1 crashed at cycle %d" % n.mote(1, "stop_cycle") in n.stderr
+
+
+def test_noinit_is_static_data_not_stack(fw, tmp_path):
+    """The RAM painted for the stack starts above .noinit (_end), not at
+    __bss_end: the firmware's writes to its .noinit array are not stack."""
+    image = role("noinit")
+    assert symbol(image, "_end") == symbol(image, "__bss_end") + 64
+    n = net(motes("1=%s" % image) + ["--seconds", "0.2"], tmp_path)
+    assert n.mote(1, "stop") == "running"
+    assert n.mote(1, "bss_end") == symbol(image, "_end")
+    assert 10 < n.mote(1, "stack_max_bytes") < 100
+    assert n.mote(1, "stack_lowest_sp") == 0x10FF - n.mote(1, "stack_max_bytes")
 
 
 def test_unmodelled_data_rate_is_refused(fw, tmp_path):

@@ -51,8 +51,10 @@
  * Output: `name: value` lines, the run's first, then `mote ID NAME: VALUE`
  * per mote (or one JSON document with --json). A mote whose firmware
  * crashes (simavr's crash, the PC outside the program, the stack below the
- * end of .bss) stops there and is reported with the cycle and PC; the others
- * run on; the exit status is then 1. Input errors exit with status 2.
+ * end of the static data, _end, after any instruction, or the painted byte
+ * just above it found overwritten at a step's end) stops there and is
+ * reported with the cycle and PC; the others run on; the exit status is
+ * then 1. Input errors exit with status 2.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -85,6 +87,7 @@
 #define RAMEND 0x10FF
 #define MAX_MOTES 256
 #define STACK_PAINT 0xC5
+#define SP_NONE 0xFFFF
 #define SUPPLY_MV 3000
 #define FLASH_BYTES 131072		/* the ATmega128's 128 KB */
 #define AVR_MACH_MASK 0x7F		/* e_flags: EF_AVR_MACH */
@@ -122,7 +125,8 @@ struct image {
 	elf_firmware_t fw;
 	uint32_t data_vma, data_size, data_lma;
 	int32_t id_at, am_at;		/* flash offsets of the id variables, -1: absent */
-	uint16_t bss_end;
+	uint16_t static_end;		/* end of .data, .bss and .noinit: _end */
+	int uses_heap;			/* malloc's heap starts at _end */
 	uint32_t code_end;
 };
 
@@ -162,6 +166,8 @@ struct mote {
 
 	/* stack */
 	uint16_t lowest_sp;
+	uint16_t sp_low;		/* a new lowest SP (SP_NONE: none) ... */
+	int sp_low_held;		/* ... held since, in instructions */
 };
 
 static struct {
@@ -328,6 +334,7 @@ static void load_image(struct image *im)
 	if (!e || elf_kind(e) != ELF_K_ELF || elf_getshdrstrndx(e, &shstrndx) != 0)
 		input_error("image %s is not a readable ELF file", im->path);
 	im->code_end = 0;
+	im->uses_heap = 0;
 	while ((scn = elf_nextscn(e, scn)) != NULL) {
 		const char *name;
 		if (!gelf_getshdr(scn, &sh))
@@ -363,17 +370,21 @@ static void load_image(struct image *im)
 					bss_end = (uint32_t)s.st_value;
 				} else if (strcmp(sn, "_end") == 0) {
 					end = (uint32_t)s.st_value;
+				} else if (strcmp(sn, "__brkval") == 0) {
+					im->uses_heap = 1;	/* avr-libc's malloc */
 				}
 			}
 		}
 	}
 	if (!im->code_end)
 		input_error("image %s has no .text section", im->path);
-	if (!bss_end)
+	/* The stack may use the RAM above the static data: above .bss, and
+	 * above .noinit when there is one (avr-libc's _end). */
+	if (end > bss_end)
 		bss_end = end;
 	if (!bss_end)
 		input_error("image %s has neither __bss_end nor _end", im->path);
-	im->bss_end = (uint16_t)(bss_end & 0xFFFF);
+	im->static_end = (uint16_t)(bss_end & 0xFFFF);
 
 	/* .data's load address (LMA), from the segment that holds it */
 	im->data_lma = 0;
@@ -735,10 +746,11 @@ static void setup_mote(struct mote *mo, const char *serial_dir)
 	avr->data[A_UCSR0B] = 0;
 	avr->data[A_UCSR1B] = 0;
 
-	/* Paint the RAM above .bss for the stack high-water mark. */
-	for (unsigned a = im->bss_end; a <= RAMEND; a++)
+	/* Paint the RAM above the static data for the stack high-water mark. */
+	for (unsigned a = im->static_end; a <= RAMEND; a++)
 		avr->data[a] = STACK_PAINT;
 	mo->lowest_sp = RAMEND;
+	mo->sp_low = SP_NONE;
 
 	avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &uart_flags);
 	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uart_out, mo);
@@ -790,10 +802,17 @@ static avr_cycle_count_t step_end(avr_t *avr, avr_cycle_count_t when, void *para
 	return 0;
 }
 
+static void stack_overflow(struct mote *mo, uint16_t sp)
+{
+	stop_mote(mo, MOTE_CRASHED, "stack overflow into .bss (SP 0x%04x; .data, .bss and .noinit end at "
+		  "0x%04x)", sp, mo->image->static_end);
+}
+
 static void run_to(struct mote *mo, uint64_t B)
 {
 	avr_t *avr = mo->avr;
-	uint32_t code_end = mo->image->code_end;
+	const struct image *im = mo->image;
+	uint32_t code_end = im->code_end;
 	uint16_t sp;
 
 	if (mo->state != MOTE_RUNNING)
@@ -824,13 +843,32 @@ static void run_to(struct mote *mo, uint64_t B)
 			stop_mote(mo, MOTE_FAILED, "%s", reason);
 			return;
 		}
+		/* SP after every instruction, so that an overflow inside an
+		 * interrupt handler, over by the step's end, is seen too. A new
+		 * lowest value counts once it has held for three instructions:
+		 * the compiler moves SP with out SPH, out SREG, out SPL, and for
+		 * the two instructions between, SP is half old, half new. */
+		sp = (uint16_t)(avr->data[A_SPL] | avr->data[A_SPH] << 8);
+		if (sp >= mo->lowest_sp) {
+			mo->sp_low = SP_NONE;
+		} else if (sp != mo->sp_low) {
+			mo->sp_low = sp;
+			mo->sp_low_held = 0;
+		} else if (++mo->sp_low_held == 2) {
+			mo->lowest_sp = sp;
+			if (sp < im->static_end) {
+				stack_overflow(mo, sp);
+				return;
+			}
+		}
 	}
-	sp = (uint16_t)(avr->data[A_SPL] | avr->data[A_SPH] << 8);
-	if (sp < mo->lowest_sp)
-		mo->lowest_sp = sp;
-	if (sp < mo->image->bss_end)
-		stop_mote(mo, MOTE_CRASHED, "stack overflow into .bss (SP 0x%04x, .bss ends at 0x%04x)",
-			  sp, mo->image->bss_end);
+	/* The lowest painted byte, just above the static data, overwritten: the
+	 * stack reached the end of free RAM, or something wrote past .bss.
+	 * (Not with malloc, whose heap starts there.) */
+	if (!im->uses_heap && im->static_end <= RAMEND && avr->data[im->static_end] != STACK_PAINT)
+		stop_mote(mo, MOTE_CRASHED, "the RAM just above .bss and .noinit (0x%04x) was overwritten: the "
+			  "stack reached the end of free RAM, or a write went past the end of .bss",
+			  im->static_end);
 }
 
 static void finish_mote(struct mote *mo)
@@ -847,7 +885,7 @@ static void finish_mote(struct mote *mo)
 
 static unsigned stack_max(const struct mote *mo)
 {
-	unsigned a = mo->image->bss_end;
+	unsigned a = mo->image->static_end;
 	while (a <= RAMEND && mo->avr->data[a] == STACK_PAINT)
 		a++;
 	return a > RAMEND ? 0 : RAMEND - a + 1;
@@ -1011,8 +1049,8 @@ static void report_mote(const struct mote *mo)
 		out_u64(name, mo->lit_cycles[i]);
 	}
 	out_u64("stack_max_bytes", stack_max(mo));
-	out_u64("stack_lowest_sp", mo->lowest_sp);	/* SP sampled at the steps' ends */
-	out_u64("bss_end", mo->image->bss_end);
+	out_u64("stack_lowest_sp", mo->lowest_sp);	/* after every instruction */
+	out_u64("bss_end", mo->image->static_end);	/* _end: after .bss and .noinit */
 }
 
 /* ---- the command line ------------------------------------------------------- */

@@ -38,6 +38,16 @@
  * ROLE_CRASH: after booting, jumps to an address past the program.
  * -DMODEM0_VALUE=V writes V to MODEM0 instead of 0x55.
  * ROLE_STACK: after booting, recurses until the stack runs into .bss.
+ * ROLE_ISRSTACK: a receiver whose SPI interrupt, at its 50th byte, calls a
+ *   function whose frame takes the stack 16 bytes below the end of .bss
+ *   (_end) and writes only the frame's top byte, then returns: a brief
+ *   overflow, over before the interrupt ends, that leaves the RAM just
+ *   above .bss untouched.
+ * ROLE_OVERRUN: a receiver that, after booting, writes the byte just above
+ *   the end of its static data (_end), as a write past the end of an array
+ *   in .bss would.
+ * ROLE_NOINIT: a receiver with 64 bytes in .noinit (after .bss, before _end),
+ *   written at boot.
  */
 #include <stdint.h>
 #include <avr/io.h>
@@ -393,6 +403,24 @@ static void receive(uint8_t b)
 	}
 }
 
+#if defined(ROLE_ISRSTACK)
+extern uint8_t _end;
+volatile uint8_t deep_sink;
+static uint16_t isr_bytes;
+
+static void __attribute__((noinline)) deep(void)
+{
+	uint16_t n = SP - (uint16_t)&_end + 16;
+	volatile uint8_t frame[n];
+	frame[n - 1] = 1;
+	deep_sink = frame[n - 1];
+}
+#endif
+
+#if defined(ROLE_NOINIT)
+static volatile uint8_t kept[64] __attribute__((section(".noinit")));
+#endif
+
 ISR(SPI_STC_vect)
 {
 	uint8_t raw = SPDR;
@@ -411,6 +439,10 @@ ISR(SPI_STC_vect)
 		break;
 	case M_RX:
 		rx_bytes++;
+#if defined(ROLE_ISRSTACK)
+		if (++isr_bytes == 50)
+			deep();
+#endif
 		if (rx_bytes >= TX_PERIOD_BYTES)
 			wake = 1;
 		receive((uint8_t)~raw);
@@ -566,6 +598,14 @@ int main(void)
 		uart_flush();
 		recurse(0);
 	}
+#elif defined(ROLE_OVERRUN)
+	{
+		extern uint8_t _end;
+		*(volatile uint8_t *)&_end = 0;
+	}
+#elif defined(ROLE_NOINIT)
+	for (uint8_t i = 0; i < sizeof(kept); i++)
+		kept[i] = i;
 #endif
 
 	spi_listen();
