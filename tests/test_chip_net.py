@@ -7,7 +7,8 @@ slave, RSSI on ADC0) and reports over UART0 in text: a transmitter (tx), a
 receiver (rx), and firmware that crashes (crash: a jump past the program;
 stack: recursion into .bss), plus roles the fw fixture does not list (see
 role()): receivers with a brief stack overflow inside an interrupt handler
-(isrstack), a write just past .bss (overrun) and a .noinit array (noinit).
+(isrstack), a write just past .bss (overrun) and a .noinit array (noinit),
+and a carrier on 914 MHz that never stops (jam).
 Runs are a few simulated seconds at most.
 """
 
@@ -234,6 +235,19 @@ def test_two_transmitters_garble_the_frame_at_a_third(fw, tmp_path):
     assert n.mote(3, "frames_missed_collision") == sent
     # each sender was transmitting its own frame meanwhile
     assert n.mote(1, "frames_missed_not_listening") == n.mote(2, "frames_sent")
+
+
+def test_collisions_counted_with_more_than_64_bursts_on_the_air(fw, tmp_path):
+    """64 jammers on 914 MHz transmit from boot on; motes 100 and 101 send on
+    434 MHz, always at once. The channel looked at no more than 64 bursts
+    per receiver tick, the jammers' being first in its list, so mote 102 saw
+    neither sender and counted their frames as not listened to."""
+    n = net(motes("1-64=%s" % role("jam"), "100-101=%s" % fw["tx"], "102=%s" % fw["rx"])
+            + ["--seconds", "0.5"], tmp_path)
+    sent = n.mote(100, "frames_sent") + n.mote(101, "frames_sent")
+    assert sent >= 16
+    assert n.mote(102, "frames_missed_collision") == sent
+    assert n.mote(102, "frames_missed_not_listening") == 0
 
 
 def test_loss_delivers_about_70_percent(fw, tmp_path):

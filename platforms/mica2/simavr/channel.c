@@ -78,6 +78,7 @@ struct channel {
 	struct ivals *clean, *coll;	/* [receiver * n + transmitter] */
 	struct burst **active;
 	int nactive, capactive;
+	struct burst **cand, **heard;	/* ch_tick's scratch, capactive each */
 	struct burst *free_bursts;
 	struct frame *frames;
 	uint64_t in_flight;
@@ -199,6 +200,8 @@ void ch_free(struct channel *ch)
 		free(f);
 	}
 	free(ch->active);
+	free(ch->cand);
+	free(ch->heard);
 	free(ch->ids);
 	free(ch->gain);
 	free(ch->loss);
@@ -268,9 +271,12 @@ static struct burst *new_burst(struct channel *ch)
 		}
 	}
 	if (ch->nactive == ch->capactive) {
+		/* A receiver may hear every burst of the list at once. */
 		ch->capactive = ch->capactive ? 2 * ch->capactive : 16;
 		ch->active = realloc(ch->active, sizeof(*ch->active) * ch->capactive);
-		if (!ch->active) {
+		ch->cand = realloc(ch->cand, sizeof(*ch->cand) * ch->capactive);
+		ch->heard = realloc(ch->heard, sizeof(*ch->heard) * ch->capactive);
+		if (!ch->active || !ch->cand || !ch->heard) {
 			fprintf(stderr, "mica2-net: out of memory\n");
 			exit(1);
 		}
@@ -466,12 +472,10 @@ static void keep_byte(struct burst *b, uint8_t v)
 	b->bytes[b->nb++] = v;
 }
 
-#define MAX_AUDIBLE 64
-
 uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_byte)
 {
 	struct radio *r = &ch->r[m];
-	struct burst *cand[MAX_AUDIBLE];
+	struct burst **cand = ch->cand;
 	int ncand = 0;
 	uint64_t w0;
 	uint8_t noise, out = 0;
@@ -499,7 +503,7 @@ uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_by
 		return noise;
 	r->st.rx_bytes++;
 	w0 = T - 2 * CH_BYTE_CYCLES;
-	for (int i = 0; i < ch->nactive && ncand < MAX_AUDIBLE; i++) {
+	for (int i = 0; i < ch->nactive; i++) {
 		struct burst *b = ch->active[i];
 		if (b->mote != m && b->start < T - CH_BYTE_CYCLES && b->end > w0 &&
 		    ch->linked[b->mote * ch->n + m])
@@ -512,7 +516,7 @@ uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_by
 		uint64_t t = w0 + CH_BIT_CYCLES / 2 + (uint64_t)CH_BIT_CYCLES * i;
 		int bit = (noise >> (7 - i)) & 1;
 		if (t >= r->rx_since) {
-			struct burst *heard[MAX_AUDIBLE];
+			struct burst **heard = ch->heard;
 			int nheard = 0;
 			for (int k = 0; k < ncand; k++) {
 				struct burst *b = cand[k];

@@ -48,6 +48,9 @@
  *   in .bss would.
  * ROLE_NOINIT: a receiver with 64 bytes in .noinit (after .bss, before _end),
  *   written at boot.
+ * ROLE_JAM: tuned to TinyOS's 914.077 MHz preset instead; after booting it
+ *   enters TX and stays there with its SPI off: a carrier on another band,
+ *   with no data, for as long as it runs.
  */
 #include <stdint.h>
 #include <avr/io.h>
@@ -256,9 +259,15 @@ static void rx_mode(void)
 
 static void radio_init(void)
 {
+#if defined(ROLE_JAM)
+	static const uint8_t preset[12] = {	/* 0x01..0x0C: 914.077 MHz */
+		0x5C, 0xE0, 0x00, 0x5C, 0xDB, 0x42, 0x01, 0xAA, 0x8C, 0x32, 0x80, 0x30,
+	};
+#else
 	static const uint8_t preset[12] = {	/* 0x01..0x0C: 434.845 MHz */
 		0x51, 0x00, 0x00, 0x50, 0xF7, 0x4F, 0x03, 0x0E, 0x44, 0x02, 0x0F, 0x58,
 	};
+#endif
 	uint16_t polls;
 
 	DDRD |= _BV(PALE) | _BV(PCLK) | _BV(PDATA);
@@ -606,6 +615,15 @@ int main(void)
 #elif defined(ROLE_NOINIT)
 	for (uint8_t i = 0; i < sizeof(kept); i++)
 		kept[i] = i;
+#elif defined(ROLE_JAM)
+	cc_write(MAIN, 0xE1);		/* TX, register set B */
+	cc_write(CURRENT, 0xF3);
+	_delay_us(250);
+	cc_write(PA_POW, 0x80);
+	for (;;) {
+		set_sleep_mode(SLEEP_MODE_IDLE);
+		sleep_mode();
+	}
 #endif
 
 	spi_listen();
