@@ -278,6 +278,19 @@ def test_no_link_in_the_topology_nothing_heard(fw, tmp_path):
     assert n.run["topology"] == str(topo)
 
 
+def test_rssi_counts_only_carriers_on_the_channel(fw, tmp_path):
+    """Mote 3 transmits on 914 MHz all along: it raised the RSSI mote 2
+    reads at 434 MHz as much as mote 1's carrier on its own channel did
+    (-57 dBm instead of -60: 51 instead of 71), so CSMA at 434 MHz backed
+    off for a sender at 914."""
+    n = net(motes("1=%s" % fw["tx"], "2=%s" % fw["rx"], "3=%s" % role("jam")) + ["--seconds", "0.5"],
+            tmp_path)
+    assert n.mote(3, "radio_tx_cycles") > 0.4 * CPU_HZ
+    got = n.received(2)
+    assert len(got) >= 5 and all(m.group(7) == "ok" for m in got)
+    assert all(70 <= int(m.group(8)) <= 72 for m in got), [m.group(8) for m in got]
+
+
 def test_topology_gain_sets_the_rssi(fw, tmp_path):
     topo = tmp_path / "topo.txt"
     topo.write_text("gain 1 2 -80\n")

@@ -539,6 +539,10 @@ uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_by
 	return (uint8_t)~out;
 }
 
+/* RSSI counts the carriers on the receiver's channel: the same 20 kHz match
+ * as for its bits (CH_SAME_CHANNEL_HZ). The CC1000's IF filter is wider
+ * than that, so on the chip a carrier a channel or so away would raise RSSI
+ * a little too; not modelled. A 914 MHz sender does not raise it at 434. */
 double ch_power_dbm(struct channel *ch, int m, uint64_t t)
 {
 	struct radio *r = &ch->r[m];
@@ -546,7 +550,8 @@ double ch_power_dbm(struct channel *ch, int m, uint64_t t)
 	double mw = pow(10.0, noise / 10.0);
 	for (int i = 0; i < ch->nactive; i++) {
 		struct burst *b = ch->active[i];
-		if (b->mote != m && b->start <= t && t < b->end && ch->linked[b->mote * ch->n + m])
+		if (b->mote != m && b->start <= t && t < b->end && ch->linked[b->mote * ch->n + m] &&
+		    same_channel(b->freq, r->rx_hz))
 			mw += pow(10.0, ch->gain[b->mote * ch->n + m] / 10.0);
 	}
 	return 10.0 * log10(mw);

@@ -10,8 +10,8 @@
  * then. A sample is the transmitted bit when exactly one audible
  * transmitter (in TX, on the receiver's frequency, with a link, its burst
  * not lost on that link) is on the air at that instant, and a random bit
- * otherwise (none, or a collision). Every linked transmitter's carrier
- * counts toward the receiver's RSSI.
+ * otherwise (none, or a collision). Every linked transmitter's carrier on
+ * the receiver's channel (the same 20 kHz match) counts toward its RSSI.
  *
  * The channel also reads the frames the transmitters send (sync word
  * 0x33 0xCC after the preamble, 7-byte header with the length in its 5th
@@ -63,7 +63,8 @@ void ch_frequencies(struct channel *ch, int m, double rx_hz, double tx_hz);
  * TX. Returns the byte the MCU's SPI receives: in RX the bits heard,
  * inverted as the CC1000's high-side LO delivers them; in TX tx_byte. */
 uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_byte);
-/* Total power at radio m's antenna at cycle t, dBm (noise floor included). */
+/* Power on radio m's channel at its antenna at cycle t, dBm (noise floor
+ * included). */
 double ch_power_dbm(struct channel *ch, int m, uint64_t t);
 /* Every radio has run to at least cycle B: settle what can be settled. */
 void ch_step(struct channel *ch, uint64_t B);
