@@ -69,6 +69,7 @@ implementation {
   message_t rxBuffer;
   message_t* rxMsg;
   message_t* txMsg;
+  error_t txResult;
   uint8_t txIndex, txTotal;
 
   task void deliver();
@@ -107,10 +108,13 @@ implementation {
     call HplCC1000Spi.rxMode();
   }
 
+  /* The first byte goes into SPDR before the synthesizer's settling wait,
+   * as the radio keeps clocking bytes through it; those clocked before the
+   * amplifier is on are not radiated, and the preamble has bytes to spare. */
   void toTransmit(uint8_t first) {
-    call CC1000Control.txMode();
-    call HplCC1000Spi.txMode();
     call HplCC1000Spi.writeByte(first);
+    call HplCC1000Spi.txMode();
+    call CC1000Control.txMode();
   }
 
   /* --- sending ------------------------------------------------------------ */
@@ -124,6 +128,7 @@ implementation {
       if (len > TOSH_DATA_LENGTH)
         return ESIZE;
       txMsg = msg;
+      txResult = SUCCESS;
       txTotal = CC1K_HEADER_BYTES + len;
       cc1k_metadata(msg)->metadataBits &= ~CC1K_ACKED;
     }
@@ -220,13 +225,22 @@ implementation {
     }
   }
 
+  async command void ByteRadio.giveUp() {
+    if (txMsg == NULL || state == S_TX || state == S_TX_ACK_WAIT)
+      return;
+    txResult = EBUSY;
+    post sendDoneTask();
+  }
+
   task void sendDoneTask() {
     message_t* msg;
+    error_t result;
     atomic {
       msg = txMsg;
+      result = txResult;
       txMsg = NULL;
     }
-    signal Send.sendDone(msg, SUCCESS);
+    signal Send.sendDone(msg, result);
   }
 
   /* --- receiving ---------------------------------------------------------- */
@@ -266,7 +280,12 @@ implementation {
       call RssiRx.read();
       return;
     }
-    if (++count > CC1K_SYNC_SEARCH_BYTES) {
+    /* The window for the sync word opens with the preamble's end: a long
+     * run of preamble (one frame's flush bytes running into the next
+     * frame's preamble, say) does not use it up. */
+    if (data == 0xAA || data == 0x55)
+      count = 0;
+    else if (++count > CC1K_SYNC_SEARCH_BYTES) {
       listen();
       signal ByteRadio.idleByte(FALSE);
       return;
