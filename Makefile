@@ -16,9 +16,9 @@ endif
 
 PYTHON := .venv/bin/python
 SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
-            apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter
+            apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter apps/tests/TestRadioControl
 MICA2_APPS := apps/Blink apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
-              apps/tests/TestEnergy apps/tests/TestScheduler apps/tests/TestTimers
+              apps/tests/TestEnergy apps/tests/TestRadioControl apps/tests/TestScheduler apps/tests/TestTimers
 HARNESS := platforms/mica2/simavr
 
 .PHONY: all deps sim mica2 test bench clean help

@@ -82,17 +82,20 @@ def test_frame_on_the_spi_stream_decodes(images, tmp_path):
     trace = tmp_path / "spi.txt"
     net(["1=%s" % images["plain"], "2=%s" % images["listen"]], 3, tmp_path, reports=False,
         spi_trace=str(trace))
-    frames = []
-    for line in trace.read_text().splitlines():
-        _, mote, _, data = line.split()
-        if mote == "1":
-            frames.append(decode_frame(bytes.fromhex(data)))
-    frames = [f for f in frames if f]
-    assert len(frames) >= 10
-    for counter, f in enumerate(frames, start=1):
+    bursts = [bytes.fromhex(line.split()[3]) for line in trace.read_text().splitlines()
+              if line.split()[1] == "1"]
+    assert len(bursts) >= 10
+    # The last burst may be cut by the end of the run.
+    for counter, burst in enumerate(bursts[:-1], start=1):
+        f = decode_frame(burst)
+        assert f is not None, burst.hex()
+        assert f["preamble"] == 6
         assert f["dest"] == 0xFFFF and f["source"] == 1 and f["group"] == 0x22 and f["type"] == 6
+        assert f["length"] == FRAME_PAYLOAD
         assert f["payload"] == counter.to_bytes(FRAME_PAYLOAD, "big")
         assert f["crc_ok"]
+        # Three flush bytes follow the CRC; the mode switch cuts the last.
+        assert f["rest"][:2] == b"\xaa\xaa" and len(f["rest"]) <= 3
 
 
 def crc16(data):
@@ -116,8 +119,9 @@ def decode_frame(burst):
     length = header[4]
     payload = burst[i + 9:i + 9 + length]
     crc = burst[i + 9 + length:i + 11 + length]
-    return {"dest": int.from_bytes(header[0:2], "big"), "source": int.from_bytes(header[2:4], "big"),
-            "length": length, "group": header[5], "type": header[6], "payload": payload,
+    return {"preamble": i, "dest": int.from_bytes(header[0:2], "big"),
+            "source": int.from_bytes(header[2:4], "big"), "length": length, "group": header[5],
+            "type": header[6], "payload": payload, "rest": burst[i + 11 + length:],
             "crc_ok": len(crc) == 2 and crc[0] | crc[1] << 8 == crc16(header + payload)}
 
 
@@ -149,6 +153,32 @@ def test_unicast_acked_when_the_receiver_hears(images, tmp_path):
     assert c["sent"] >= 35
     assert c["acked"] == c["sent"] == counters[2]["received"]
     assert per_mote(report)[2]["acks_sent"] >= c["acked"]
+
+
+def test_unicast_heard_but_ack_lost_is_not_acked(images, tmp_path):
+    """Only the link 1 -> 2 exists: mote 2 gets every frame and acks it, and
+    mote 1 hears none of the acks."""
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 2 -60\n")
+    report, counters = net(["1=%s" % images["unicast"], "2=%s" % images["listen"]], 12, tmp_path,
+                           topology=str(topo))
+    assert counters[1]["sent"] >= 35 and counters[1]["acked"] == 0
+    assert counters[2]["received"] == counters[1]["sent"]
+    assert per_mote(report)[2]["acks_sent"] == per_mote(report)[2]["frames_heard"]
+
+
+def test_only_the_addressee_acks(images, tmp_path):
+    """Mote 3 overhears mote 1's unicasts to mote 2 and sends no ack; nobody
+    acks a broadcast."""
+    report, counters = net(["1=%s" % images["unicast"], "2=%s" % images["listen"],
+                            "3=%s" % images["listen"], "4=%s" % images["plain"]], 12, tmp_path,
+                           boot_spread=0.5)
+    model = per_mote(report)
+    assert model[3]["acks_sent"] == 0
+    assert model[2]["acks_sent"] >= counters[1]["acked"] >= 0.9 * counters[1]["sent"]
+    # Mote 2 acks mote 1's unicasts, never mote 4's broadcasts.
+    assert model[2]["acks_sent"] <= model[1]["frames_sent"]
+    assert model[1]["acks_sent"] == 0 and model[4]["acks_sent"] == 0
 
 
 def test_unicast_not_acked_when_the_receiver_is_absent(images, tmp_path):
@@ -226,7 +256,7 @@ def test_same_workload_as_the_packet_simulator(images, tmp_path):
 
 # --- the image itself ---------------------------------------------------------------------
 
-def test_radio_counter_fits_and_sleeps_idle_while_listening(images, tmp_path):
+def test_radio_counter_sleeps_in_idle_while_listening(images, tmp_path):
     report, _ = net(["1-2=%s" % images["plain"]], 5, tmp_path, reports=False, boot_spread=0.5)
     for m in report["per_mote"]:
         # A listening CC1000 interrupts the MCU every radio byte (2,400 a
@@ -239,6 +269,38 @@ def test_radio_counter_fits_and_sleeps_idle_while_listening(images, tmp_path):
         assert 0 < m["stack_max_bytes"] < 400
         assert m["radio_calibrations"] == 2
         assert abs(m["radio_rx_frequency_hz"] - 434845000) < 1000
+
+
+# --- SplitControl and AMSend semantics, on both targets -----------------------------------
+
+# TestRadioControl's steps (apps/tests/TestRadioControl/TestRadioControlC.nc) and
+# what TEP 115 and TEP 116 expect of each: error_t values of TinyError.h.
+SUCCESS, ESIZE, EOFF, EBUSY, EALREADY = 0, 2, 4, 5, 9
+EXPECTED_STEPS = [EOFF, SUCCESS, EBUSY, EBUSY, SUCCESS, EALREADY, ESIZE, SUCCESS, EBUSY, EBUSY,
+                  SUCCESS, SUCCESS, EBUSY, SUCCESS, EALREADY, SUCCESS, SUCCESS]
+
+
+def control_steps(capture):
+    records, stats = dump.decode_stream(capture)
+    assert records and stats.bad_crc == 0
+    payload = bytes.fromhex(records[-1]["payload"])
+    return list(payload[1:1 + payload[0]])
+
+
+def test_split_control_and_send_semantics_on_the_mica2(tmp_path):
+    elf = m2.build_mica2("tests/TestRadioControl").elf
+    serial_dir = tmp_path / "serial"
+    report = chip.run(["1=%s" % elf], 1.2, serial_dir=str(serial_dir))
+    assert report["exit_status"] == 0
+    assert control_steps((serial_dir / "mote-1.bin").read_bytes()) == EXPECTED_STEPS
+    # It ends as it should: the radio on and listening.
+    assert report["per_mote"][0]["radio_registers"].startswith("00=11")
+
+
+def test_split_control_and_send_semantics_in_the_simulator(tmp_path):
+    sim_dir = simrun.build("tests/TestRadioControl")
+    simrun.batch(sim_dir, motes=1, seconds=1.2, serial_dir=str(tmp_path))
+    assert control_steps((tmp_path / "mote-0.bin").read_bytes()) == EXPECTED_STEPS
 
 
 # --- tuning ------------------------------------------------------------------------------

@@ -7,6 +7,9 @@ interface ByteRadio {
   async command void off();
   /* MAC -> engine: the channel is clear, send the waiting frame now. */
   async command void cts();
+  /* MAC -> engine: the channel stayed busy; the waiting frame fails with
+   * EBUSY. */
+  async command void giveUp();
   /* TRUE while a frame (or an ack) is being received or sent. */
   async command bool syncing();
 

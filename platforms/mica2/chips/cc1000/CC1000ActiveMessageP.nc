@@ -23,8 +23,16 @@ implementation {
   /* AMHeaderP reads this link layer's header as an am_header_t. */
   enum { HEADER_IS_AM_HEADER = 1 / (sizeof(cc1000_header_t) == sizeof(am_header_t)) };
 
+  message_t* sending;   /* accepted below and not yet done */
+
+  /* The header is written only once the frame is sure not to be on air: a
+   * buffer sent again before its sendDone must not change under the
+   * engine. */
   command error_t AMSend.send[am_id_t id](am_addr_t addr, message_t* msg, uint8_t len) {
     cc1000_header_t* h = cc1k_header(msg);
+    error_t result;
+    if (sending != NULL)
+      return EBUSY;
     if (len > call Packet.maxPayloadLength())
       return ESIZE;
     h->dest = addr;
@@ -32,7 +40,10 @@ implementation {
     h->length = len;
     h->group = call AMPacket.localGroup();
     h->type = id;
-    return call SubSend.send(msg, len);
+    result = call SubSend.send(msg, len);
+    if (result == SUCCESS)
+      sending = msg;
+    return result;
   }
 
   command error_t AMSend.cancel[am_id_t id](message_t* msg) {
@@ -40,6 +51,7 @@ implementation {
   }
 
   event void SubSend.sendDone(message_t* msg, error_t error) {
+    sending = NULL;
     signal AMSend.sendDone[cc1k_header(msg)->type](msg, error);
   }
 

@@ -125,7 +125,7 @@ enum {
   CC1K_RX_SETTLE_US = 125,
   CC1K_TX_SETTLE_US = 250,
   CC1K_PA_SETTLE_US = 20,
-  CC1K_CAL_MAX_POLLS = 20000,   /* about 50 ms of polling, then give up */
+  CC1K_CAL_MAX_POLLS = 3000,    /* 250 cycles a poll: about 100 ms, then give up */
 };
 
 /* CSMA and noise floor. RSSI readings are ADC counts: a higher reading is a
@@ -136,6 +136,7 @@ enum {
   CC1K_INITIAL_BACKOFF_MASK = 0x1F,    /* 1..32 bytes */
   CC1K_CONGESTION_BACKOFF_MASK = 0x0F, /* 1..16 bytes */
   CC1K_MAX_RSSI_SAMPLES = 5,
+  CC1K_MAX_CONGESTIONS = 64,
   CC1K_SQUELCH_INIT = 0x120,
   CC1K_SQUELCH_BUFFER = 12,
   CC1K_SQUELCH_TABLE_SIZE = 9,

@@ -9,7 +9,8 @@
  * channel is sampled on the RSSI (up to CC1K_MAX_RSSI_SAMPLES readings):
  * one reading above the clear threshold sends the frame; a preamble heard
  * during the backoff, or no clear reading, starts a congestion backoff of
- * 1-16 bytes; a frame received meanwhile pauses the count. With CCA off the
+ * 1-16 bytes; a frame received meanwhile pauses the count. After
+ * CC1K_MAX_CONGESTIONS congestion backoffs in a row the frame fails (EBUSY). With CCA off the
  * frame goes on the next byte, without backoff or sampling.
  *
  * While the radio is on and idle, the noise floor is sampled every
@@ -44,6 +45,8 @@ implementation {
   };
 
   uint8_t state;
+  uint8_t control;     /* a startDone or stopDone still to be signalled */
+  uint8_t congestions; /* congestion backoffs of the frame waiting */
   bool txPending;
   bool sampling;       /* a clear-channel reading is under way */
   bool ccaOff;
@@ -51,8 +54,25 @@ implementation {
   uint8_t samples;
   uint16_t noiseReading;
 
-  task void startDone() { signal SplitControl.startDone(SUCCESS); }
-  task void stopDone() { signal SplitControl.stopDone(SUCCESS); }
+  enum { C_NONE, C_STARTING, C_STOPPING };
+
+  /* TEP 115: between start() and its startDone (stop() and its stopDone)
+   * both calls return EBUSY. A radio whose synthesizer did not calibrate at
+   * boot cannot be tuned: it starts with FAIL and stays off. */
+  task void startDone() {
+    error_t result = SUCCESS;
+    atomic {
+      control = C_NONE;
+      if (state == S_OFF)
+        result = FAIL;
+    }
+    signal SplitControl.startDone(result);
+  }
+
+  task void stopDone() {
+    atomic control = C_NONE;
+    signal SplitControl.stopDone(SUCCESS);
+  }
 
   command error_t Init.init() {
     call CC1000Control.init();
@@ -67,10 +87,18 @@ implementation {
     return SUCCESS;
   }
 
+  /* A frame that finds the channel busy CC1K_MAX_CONGESTIONS times in a row
+   * (about a quarter of a second of traffic) is given up, with EBUSY, so
+   * that a channel that never clears cannot hold its sender for ever. */
   void congestion() {
     if (sampling)
       call cancelRssi();
     sampling = FALSE;
+    if (++congestions > CC1K_MAX_CONGESTIONS) {
+      txPending = FALSE;
+      call ByteRadio.giveUp();
+      return;
+    }
     backoff = (uint8_t)((call Random.rand16() & CC1K_CONGESTION_BACKOFF_MASK) + 1);
   }
 
@@ -83,8 +111,15 @@ implementation {
    * the datasheet asks for. */
   command error_t SplitControl.start() {
     atomic {
+      if (control != C_NONE)
+        return EBUSY;
       if (state != S_OFF)
         return EALREADY;
+      control = C_STARTING;
+      if (!call CC1000Control.calibrated()) {
+        post startDone();
+        return SUCCESS;
+      }
       state = S_IDLE;
       txPending = FALSE;
       sampling = FALSE;
@@ -102,10 +137,11 @@ implementation {
 
   command error_t SplitControl.stop() {
     atomic {
+      if (control != C_NONE || txPending)
+        return EBUSY;
       if (state == S_OFF)
         return EALREADY;
-      if (txPending)
-        return EBUSY;
+      control = C_STOPPING;
       state = S_OFF;
       call rssiOff();
       sampling = FALSE;
@@ -123,6 +159,7 @@ implementation {
     atomic {
       txPending = TRUE;
       sampling = FALSE;
+      congestions = 0;
       backoff = ccaOff ? 1
         : (uint8_t)((call Random.rand16() & CC1K_INITIAL_BACKOFF_MASK) + 1);
     }

@@ -51,6 +51,8 @@ implementation {
     if (count <= CC1K_SQUELCH_SETTLED_COUNT)
       count++;
     target = (int16_t)kthQuietest(3) - CC1K_SQUELCH_BUFFER;
+    if (target < 0)
+      target = 0;   /* a floor stronger than the buffer: any reading above 0 is clear */
     atomic {
       t = (int16_t)threshold;
       t += (target - t) / 4;

@@ -30,7 +30,9 @@ implementation {
         return EBUSY;
       current = client + 1;
       ADMUX = 0;             /* REFS = AREF, right-adjusted, channel 0 */
-      ADCSRA = ADC_START;
+      /* Writing ADIF clears a flag left by a conversion whose interrupt
+       * off() cut short, so the reading is this conversion's. */
+      ADCSRA = ADC_START | _BV(ADIF);
     }
     return SUCCESS;
   }
@@ -42,7 +44,7 @@ implementation {
   async command void off() {
     atomic {
       current = 0;
-      ADCSRA = 0;
+      ADCSRA = _BV(ADIF);
     }
   }
 

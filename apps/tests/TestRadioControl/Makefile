@@ -1,0 +1,2 @@
+COMPONENT=TestRadioControlAppC
+include ../../../support/make/Makerules
