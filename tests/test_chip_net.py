@@ -250,6 +250,51 @@ def test_collisions_counted_with_more_than_64_bursts_on_the_air(fw, tmp_path):
     assert n.mote(102, "frames_missed_not_listening") == 0
 
 
+@pytest.mark.parametrize("gain,heard", [(-104, True), (-106, False), (-130, False)])
+def test_reception_needs_the_receiver_sensitivity(fw, tmp_path, gain, heard):
+    """A link below -105 dBm (the sensitivity) carries no bits: the
+    receiver gets noise, and the channel counts the frames as too weak."""
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 2 %d\n" % gain)
+    n = net(motes("1=%s" % fw["tx"], "2=%s" % fw["rx"]) + ["--seconds", "1", "--topology", topo], tmp_path)
+    sent = n.mote(1, "frames_sent")
+    assert sent >= 10
+    if heard:
+        assert n.mote(2, "frames_heard") == sent and n.mote(2, "frames_missed_weak") == 0
+        assert len(n.received(2)) in (sent, sent - 1)
+    else:
+        assert n.received(2) == []
+        assert n.mote(2, "frames_heard") == 0 and n.mote(2, "frames_missed_weak") == sent
+        assert n.run["frames_missed_weak"] == str(sent)
+        assert n.mote(2, "frames_missed_not_listening") == 0
+
+
+def test_the_stronger_of_two_overlapping_frames_is_captured(fw, tmp_path):
+    """Motes 1 and 2 send at once, always; at mote 3, mote 1 is 15 dB above
+    mote 2 (more than the 10 dB capture margin): mote 1's frames get
+    through, mote 2's are lost to the collision."""
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 3 -60\ngain 2 3 -75\n")
+    n = net(motes("1-2=%s" % fw["tx"], "3=%s" % fw["rx"]) + ["--seconds", "1", "--topology", topo], tmp_path)
+    sent1, sent2 = n.mote(1, "frames_sent"), n.mote(2, "frames_sent")
+    assert sent1 >= 10 and sent2 >= 10
+    assert n.mote(3, "frames_heard") == sent1
+    assert n.mote(3, "frames_missed_collision") == sent2
+    got = n.received(3)
+    assert len(got) in (sent1, sent1 - 1)
+    assert all(m.group(1) == "1" and m.group(7) == "ok" for m in got)
+
+
+def test_overlap_within_the_capture_margin_garbles_both(fw, tmp_path):
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 3 -60\ngain 2 3 -68\n")
+    n = net(motes("1-2=%s" % fw["tx"], "3=%s" % fw["rx"]) + ["--seconds", "1", "--topology", topo], tmp_path)
+    sent = n.mote(1, "frames_sent") + n.mote(2, "frames_sent")
+    assert sent >= 20
+    assert n.mote(3, "frames_heard") == 0 and n.mote(3, "frames_missed_collision") == sent
+    assert not [m for m in n.received(3) if m.group(7) == "ok"]
+
+
 def test_loss_delivers_about_70_percent(fw, tmp_path):
     n = net(motes("1=%s" % fw["tx"], "2=%s" % fw["rx"]) + ["--seconds", "3", "--loss", "0.3", "--seed", "11"],
             tmp_path)

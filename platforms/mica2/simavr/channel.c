@@ -72,7 +72,7 @@ struct radio {
 struct channel {
 	int n;
 	uint16_t *ids;
-	double *gain, *loss;
+	double *gain, *gain_mw, *loss;
 	uint8_t *linked;
 	struct radio *r;
 	struct ivals *clean, *coll;	/* [receiver * n + transmitter] */
@@ -83,6 +83,7 @@ struct channel {
 	struct frame *frames;
 	uint64_t in_flight;
 	uint64_t rng;
+	double capture_ratio;		/* CH_CAPTURE_DB as a power ratio */
 	FILE *trace;
 };
 
@@ -147,17 +148,19 @@ struct channel *ch_new(int n, const uint16_t *ids, uint64_t seed, FILE *trace)
 	ch->n = n;
 	ch->ids = malloc(sizeof(uint16_t) * n);
 	ch->gain = malloc(sizeof(double) * n * n);
+	ch->gain_mw = malloc(sizeof(double) * n * n);
 	ch->loss = calloc((size_t)n * n, sizeof(double));
 	ch->linked = calloc((size_t)n * n, 1);
 	ch->r = calloc(n, sizeof(struct radio));
 	ch->clean = calloc((size_t)n * n, sizeof(struct ivals));
 	ch->coll = calloc((size_t)n * n, sizeof(struct ivals));
-	if (!ch->ids || !ch->gain || !ch->loss || !ch->linked || !ch->r || !ch->clean || !ch->coll) {
+	if (!ch->ids || !ch->gain || !ch->gain_mw || !ch->loss || !ch->linked || !ch->r || !ch->clean || !ch->coll) {
 		ch_free(ch);
 		return NULL;
 	}
 	memcpy(ch->ids, ids, sizeof(uint16_t) * n);
 	ch->trace = trace;
+	ch->capture_ratio = pow(10.0, CH_CAPTURE_DB / 10.0);
 	ch->rng = seed ^ 0x6C696E6B6C6F7373ULL;	/* the loss decisions */
 	next_random(&ch->rng);
 	for (int m = 0; m < n; m++) {
@@ -170,8 +173,7 @@ struct channel *ch_new(int n, const uint16_t *ids, uint64_t seed, FILE *trace)
 	}
 	for (int s = 0; s < n; s++)
 		for (int d = 0; d < n; d++) {
-			ch->gain[s * n + d] = CH_DEFAULT_GAIN_DBM;
-			ch->linked[s * n + d] = s != d;
+			ch_set_gain(ch, s, d, CH_DEFAULT_GAIN_DBM);
 		}
 	return ch;
 }
@@ -204,6 +206,7 @@ void ch_free(struct channel *ch)
 	free(ch->heard);
 	free(ch->ids);
 	free(ch->gain);
+	free(ch->gain_mw);
 	free(ch->loss);
 	free(ch->linked);
 	free(ch->r);
@@ -220,7 +223,13 @@ void ch_clear_links(struct channel *ch)
 void ch_set_gain(struct channel *ch, int src, int dst, double dbm)
 {
 	ch->gain[src * ch->n + dst] = dbm;
+	ch->gain_mw[src * ch->n + dst] = pow(10.0, dbm / 10.0);
 	ch->linked[src * ch->n + dst] = src != dst;
+}
+
+static int audible(const struct channel *ch, int src, int dst)
+{
+	return ch->gain[src * ch->n + dst] >= CH_SENSITIVITY_DBM;
 }
 
 int ch_has_link(const struct channel *ch, int src, int dst)
@@ -525,13 +534,39 @@ uint8_t ch_tick(struct channel *ch, int m, uint64_t T, int spi_on, uint8_t tx_by
 					heard[nheard++] = b;
 			}
 			if (nheard == 1) {
-				int v = burst_bit(heard[0], t);
-				iv_add(&ch->clean[m * ch->n + heard[0]->mote], t);
-				if (v >= 0)
-					bit = v;
-			} else {
-				for (int k = 0; k < nheard; k++)
-					iv_add(&ch->coll[m * ch->n + heard[k]->mote], t);
+				/* alone: heard when strong enough, else noise */
+				if (audible(ch, heard[0]->mote, m)) {
+					int v = burst_bit(heard[0], t);
+					iv_add(&ch->clean[m * ch->n + heard[0]->mote], t);
+					if (v >= 0)
+						bit = v;
+				}
+			} else if (nheard > 1) {
+				/* the strongest captures the receiver when it is
+				 * CH_CAPTURE_DB above the others together */
+				int best = 0;
+				double total = 0.0, strongest = 0.0;
+				for (int k = 0; k < nheard; k++) {
+					double mw = ch->gain_mw[heard[k]->mote * ch->n + m];
+					total += mw;
+					if (mw > strongest) {
+						strongest = mw;
+						best = k;
+					}
+				}
+				if (!audible(ch, heard[best]->mote, m) ||
+				    strongest < ch->capture_ratio * (total - strongest))
+					best = -1;
+				for (int k = 0; k < nheard; k++) {
+					if (k != best) {
+						iv_add(&ch->coll[m * ch->n + heard[k]->mote], t);
+					} else {
+						int v = burst_bit(heard[k], t);
+						iv_add(&ch->clean[m * ch->n + heard[k]->mote], t);
+						if (v >= 0)
+							bit = v;
+					}
+				}
 			}
 		}
 		out = (uint8_t)(out << 1 | bit);
@@ -576,6 +611,8 @@ static void judge(struct channel *ch, const struct frame *f)
 			continue;
 		if (iv_covers(&ch->clean[d * ch->n + f->mote], f->fs, f->fe))
 			rx->frames_heard++;
+		else if (!audible(ch, f->mote, d))
+			rx->missed_weak++;
 		else if (b->lost[d])
 			rx->missed_loss++;
 		else if (iv_overlaps(&ch->coll[d * ch->n + f->mote], f->fs, f->fe))

@@ -7,10 +7,12 @@
  * at the centres of its own bit slots over [T - 2 * 3072, T - 3072): one byte
  * of demodulator latency, so that the harness, advancing every mote by at
  * most one byte time per step, always knows every transmitter's bits by
- * then. A sample is the transmitted bit when exactly one audible
- * transmitter (in TX, on the receiver's frequency, with a link, its burst
- * not lost on that link) is on the air at that instant, and a random bit
- * otherwise (none, or a collision). Every linked transmitter's carrier on
+ * then. A transmitter is heard at a sample when it is in TX on the
+ * receiver's frequency, with a link, its burst not lost on that link. A
+ * sample is the transmitted bit of the one heard transmitter whose power
+ * (the link's gain) is at least the receiver's sensitivity, when it is
+ * alone or at least CH_CAPTURE_DB above the sum of the others heard then
+ * (capture); a random bit otherwise (nobody, too weak, or a collision). Every linked transmitter's carrier on
  * the receiver's channel (the same 20 kHz match) counts toward its RSSI.
  *
  * The channel also reads the frames the transmitters send (sync word
@@ -32,6 +34,14 @@
 #define CH_DEFAULT_GAIN_DBM (-60.0)
 #define CH_NOISE_FLOOR_DBM (-100.0)
 #define CH_NOISE_JITTER_DB 1.0
+/* Receiver sensitivity, a hard threshold. The CC1000 datasheet (SWRS048)
+ * gives typically -110 dBm at 2.4 kBaud on its first page; its figure for
+ * the 38.4 kBaud Manchester (19.2 kbit/s) mode used here was not at hand,
+ * and a higher rate needs more signal: assumed -105 dBm. */
+#define CH_SENSITIVITY_DBM (-105.0)
+/* Capture: the strongest of overlapping transmitters gets its bits through
+ * when it is this much above the sum of the others (an assumed margin). */
+#define CH_CAPTURE_DB 10.0
 
 struct channel;
 
@@ -39,6 +49,7 @@ struct ch_stats {
 	uint64_t tx_bursts, tx_bytes;
 	uint64_t frames_sent, frames_sent_bad_crc, frames_truncated, acks_sent;
 	uint64_t frames_heard, missed_collision, missed_loss, missed_not_listening;
+	uint64_t missed_weak;		/* the link below CH_SENSITIVITY_DBM */
 	uint64_t rx_bytes;
 };
 

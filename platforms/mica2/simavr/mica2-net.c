@@ -219,7 +219,8 @@ static void help(void)
 	       "  --topology F        links from F: `gain SRC DST DBM`, `loss SRC DST P` (a loss\n"
 	       "                      line alone adds the link at %.0f dBm), `noise ...` ignored,\n"
 	       "                      `#` comments; only the links listed exist (default: every\n"
-	       "                      mote hears every other at %.0f dBm)\n"
+	       "                      mote hears every other at %.0f dBm); a link below %.0f dBm\n"
+	       "                      (the receiver's sensitivity) carries no bits, only carrier\n"
 	       "  --loss P            loss probability of every link (0-1), decided per\n"
 	       "                      transmission burst and link\n"
 	       "  --seed N            seed of the channel's noise, loss, RSSI jitter and boot times\n"
@@ -240,7 +241,8 @@ static void help(void)
 	       "The same inputs and seed give the same output, bit for bit. A mote that crashes\n"
 	       "is reported with its cycle and PC and stops; the others run on; exit status 1.\n"
 	       "Input errors are one line on stderr and exit status 2.\n",
-	       prog, (unsigned long long)CPU_HZ, MAX_MOTES, CH_DEFAULT_GAIN_DBM, CH_DEFAULT_GAIN_DBM);
+	       prog, (unsigned long long)CPU_HZ, MAX_MOTES, CH_DEFAULT_GAIN_DBM, CH_DEFAULT_GAIN_DBM,
+	       CH_SENSITIVITY_DBM);
 }
 
 /* ---- images ------------------------------------------------------------------ */
@@ -1040,6 +1042,7 @@ static void report_mote(const struct mote *mo)
 	out_u64("frames_heard", st->frames_heard);
 	out_u64("frames_missed_collision", st->missed_collision);
 	out_u64("frames_missed_loss", st->missed_loss);
+	out_u64("frames_missed_weak", st->missed_weak);
 	out_u64("frames_missed_not_listening", st->missed_not_listening);
 	out_u64("uart_bytes", mo->uart_bytes);
 	for (int i = 0; i < 3; i++) {
@@ -1362,13 +1365,14 @@ int main(int argc, char **argv)
 		fprintf(stderr, "wall_seconds: %.6f\n", wall_clock() - start);
 
 	{
-		uint64_t sent = 0, heard = 0, coll = 0, lost = 0, deaf = 0;
+		uint64_t sent = 0, heard = 0, coll = 0, lost = 0, weak = 0, deaf = 0;
 		for (int i = 0; i < net.n; i++) {
 			const struct ch_stats *st = ch_stats(net.ch, i);
 			sent += st->frames_sent;
 			heard += st->frames_heard;
 			coll += st->missed_collision;
 			lost += st->missed_loss;
+			weak += st->missed_weak;
 			deaf += st->missed_not_listening;
 			if (net.motes[i].state == MOTE_CRASHED || net.motes[i].state == MOTE_FAILED)
 				crashed++;
@@ -1386,6 +1390,7 @@ int main(int argc, char **argv)
 		out_u64("frames_heard", heard);
 		out_u64("frames_missed_collision", coll);
 		out_u64("frames_missed_loss", lost);
+		out_u64("frames_missed_weak", weak);
 		out_u64("frames_missed_not_listening", deaf);
 		out_u64("frames_in_flight", ch_frames_in_flight(net.ch));
 		out_u64("motes_crashed", (uint64_t)crashed);
