@@ -506,6 +506,10 @@ BAD_INPUTS = [
     (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_value}"], "'loud'"),
     (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_loss}"], "loss 2"),
     (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_word}"], "'gian'"),
+    (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_noise}"], "topo_noise.txt:2: mote 7"),
+    (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_noise_value}"], "'loud'"),
+    (["--mote", "1-2={rx}", "--seconds", "1", "--topology", "{topo_lossy}", "--loss", "0.1"],
+     "--loss and the loss lines of {topo_lossy} (line 2)"),
 ]
 
 
@@ -517,6 +521,9 @@ def test_bad_input_is_one_line_and_status_2(fw, tmp_path, args, named):
         "topo_value": "gain 1 2 loud\n",
         "topo_loss": "loss 1 2 2\n",
         "topo_word": "gian 1 2 -50\n",
+        "topo_noise": "gain 1 2 -50\nnoise 7 -98 4\n",
+        "topo_noise_value": "noise 1 loud 4\n",
+        "topo_lossy": "gain 1 2 -50\nloss 1 2 0.2\n",
     }
     names = {"makefile": os.path.join(chip.TEST_FIRMWARE_DIR, "Makefile"), "harness": chip.HARNESS,
              "rx": fw["rx"]}
@@ -528,8 +535,17 @@ def test_bad_input_is_one_line_and_status_2(fw, tmp_path, args, named):
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1, done.stderr
-    assert named in lines[0]
+    assert named.format(**names) in lines[0]
     assert done.stdout == ""
+
+
+def test_loss_option_with_a_gain_only_topology(fw, tmp_path):
+    """--loss is refused only with a topology that sets losses itself."""
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 2 -60\nnoise 2 -98 4\n")
+    n = net(motes("1=%s" % fw["tx"], "2=%s" % fw["rx"]) + ["--seconds", "1", "--topology", topo, "--loss", "1"],
+            tmp_path)
+    assert n.mote(1, "frames_sent") >= 10 and n.mote(2, "frames_missed_loss") == n.mote(1, "frames_sent")
 
 
 @pytest.fixture(scope="module")

@@ -217,12 +217,13 @@ static void help(void)
 	       "                      one mote per id of the range; repeat for more (at most %d)\n"
 	       "  --seconds S         simulated seconds (positive)\n"
 	       "  --topology F        links from F: `gain SRC DST DBM`, `loss SRC DST P` (a loss\n"
-	       "                      line alone adds the link at %.0f dBm), `noise ...` ignored,\n"
+	       "                      line alone adds the link at %.0f dBm), `noise ID ...` ignored,\n"
 	       "                      `#` comments; only the links listed exist (default: every\n"
 	       "                      mote hears every other at %.0f dBm); a link below %.0f dBm\n"
 	       "                      (the receiver's sensitivity) carries no bits, only carrier\n"
 	       "  --loss P            loss probability of every link (0-1), decided per\n"
-	       "                      transmission burst and link\n"
+	       "                      transmission burst and link; not with a topology that\n"
+	       "                      has loss lines\n"
 	       "  --seed N            seed of the channel's noise, loss, RSSI jitter and boot times\n"
 	       "                      (default 1)\n"
 	       "  --boot-spread S     each mote boots at a random time in [0, S) seconds (default 0:\n"
@@ -1133,12 +1134,14 @@ static int topology_mote(const char *path, unsigned line, const char *tok)
 	return m;
 }
 
-static void load_topology(const char *path)
+/* Reads the links of F; returns the number of its first `loss` line, 0 when
+ * it has none. */
+static unsigned load_topology(const char *path)
 {
 	FILE *f = fopen(path, "r");
 	char *line = NULL;
 	size_t cap = 0;
-	unsigned lineno = 0;
+	unsigned lineno = 0, first_loss = 0;
 	if (!f)
 		input_error("cannot read topology %s: %s", path, strerror(errno));
 	ch_clear_links(net.ch);
@@ -1152,8 +1155,22 @@ static void load_topology(const char *path)
 			*hash = 0;
 		for (t = strtok_r(line, " \t\r\n", &save); t; t = strtok_r(NULL, " \t\r\n", &save))
 			tok[n < 5 ? n++ : 4] = t;
-		if (n == 0 || strcmp(tok[0], "noise") == 0)
+		if (n == 0)
 			continue;
+		if (strcmp(tok[0], "noise") == 0) {
+			/* TOSSIM's noise traces (`noise ID MEAN SD`): not modelled, but
+			 * the mote must be one of this simulation, as in gain lines */
+			if (n < 2)
+				input_error("%s:%u: 'noise' takes ID VALUE...", path, lineno);
+			topology_mote(path, lineno, tok[1]);
+			for (int k = 2; k < n; k++) {
+				errno = 0;
+				v = strtod(tok[k], &end);
+				if (errno || end == tok[k] || *end || !isfinite(v))
+					input_error("%s:%u: '%s' is not a number", path, lineno, tok[k]);
+			}
+			continue;
+		}
 		if (strcmp(tok[0], "gain") != 0 && strcmp(tok[0], "loss") != 0)
 			input_error("%s:%u: unknown keyword '%s' (expected gain, loss or noise)", path, lineno, tok[0]);
 		if (n != 4)
@@ -1171,6 +1188,8 @@ static void load_topology(const char *path)
 		} else {
 			if (v < 0.0 || v > 1.0)
 				input_error("%s:%u: loss %s outside [0, 1]", path, lineno, tok[3]);
+			if (!first_loss)
+				first_loss = lineno;
 			if (!ch_has_link(net.ch, src, dst))
 				ch_set_gain(net.ch, src, dst, CH_DEFAULT_GAIN_DBM);
 			ch_set_loss(net.ch, src, dst, v);
@@ -1180,6 +1199,7 @@ static void load_topology(const char *path)
 	if (ferror(f))
 		input_error("cannot read topology %s: %s", path, strerror(errno));
 	fclose(f);
+	return first_loss;
 }
 
 static int by_id(const void *a, const void *b)
@@ -1335,8 +1355,13 @@ int main(int argc, char **argv)
 		fprintf(stderr, "%s: out of memory\n", prog);
 		return 1;
 	}
-	if (topology)
-		load_topology(topology);
+	if (topology) {
+		unsigned loss_line = load_topology(topology);
+		/* --loss would override the file's loss lines without a word */
+		if (loss >= 0.0 && loss_line)
+			input_error("--loss and the loss lines of %s (line %u) both set the links' loss: "
+				    "give one of them", topology, loss_line);
+	}
 	if (loss >= 0.0)
 		ch_set_loss_all(net.ch, loss);
 	for (int i = 0; i < net.n; i++)
