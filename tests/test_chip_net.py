@@ -590,6 +590,35 @@ def test_images_the_atmega128_cannot_run_are_input_errors(fw, foreign_images, ki
     assert done.stdout == ""
 
 
+def test_serial_dir_too_long_for_the_file_names(fw, tmp_path):
+    """A --serial-dir whose D/mote-ID.bin would not fit in 4095 characters:
+    the name was cut short, and the bytes went to D/mote-1.bi."""
+    d = str(tmp_path)
+    while len(d) < 4085 - 201:
+        d = os.path.join(d, "d" * 200)
+    d = os.path.join(d, "e" * (4085 - len(d) - 1))
+    assert len(d) == 4085
+    os.makedirs(d)
+    done = m2.run([chip.HARNESS, "--mote", "1=%s" % fw["rx"], "--seconds", "0.1", "--serial-dir", d])
+    assert done.returncode == 2, done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--serial-dir" in lines[0] and "too long" in lines[0]
+    assert os.listdir(d) == [] and done.stdout == ""
+
+
+def test_out_of_memory_for_the_image_name(fw, tmp_path):
+    """strdup of the image's path failing (a preloaded strdup that always
+    fails) is reported, not read as a path of NULL."""
+    shim = tmp_path / "nostrdup.c"
+    shim.write_text("#include <stddef.h>\nchar *strdup(const char *s) { (void)s; return NULL; }\n")
+    subprocess.run(["gcc", "-shared", "-fPIC", "-o", str(tmp_path / "nostrdup.so"), str(shim)], check=True)
+    env = dict(os.environ, LD_PRELOAD=str(tmp_path / "nostrdup.so"))
+    done = subprocess.run([chip.HARNESS, "--mote", "1=%s" % fw["rx"], "--seconds", "0.1"], capture_output=True,
+                          text=True, env=env)
+    assert done.returncode == 1 and done.stderr == "mica2-net: out of memory\n", done.stderr
+    assert done.stdout == ""
+
+
 def test_help(fw):
     done = m2.run([chip.HARNESS, "--help"])
     assert done.returncode == 0

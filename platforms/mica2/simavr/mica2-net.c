@@ -88,6 +88,7 @@
 #define MAX_MOTES 256
 #define STACK_PAINT 0xC5
 #define SP_NONE 0xFFFF
+#define SERIAL_PATH_MAX 4096		/* D/mote-ID.bin, with its 0 */
 #define SUPPLY_MV 3000
 #define FLASH_BYTES 131072		/* the ATmega128's 128 KB */
 #define AVR_MACH_MASK 0x7F		/* e_flags: EF_AVR_MACH */
@@ -452,6 +453,10 @@ static struct image *image_for(const char *path)
 		if (strcmp(net.images[i].path, path) == 0)
 			return &net.images[i];
 	net.images[net.nimages].path = strdup(path);
+	if (!net.images[net.nimages].path) {
+		fprintf(stderr, "%s: out of memory\n", prog);
+		exit(1);
+	}
 	load_image(&net.images[net.nimages]);
 	return &net.images[net.nimages++];
 }
@@ -710,9 +715,10 @@ static void patch_id(struct image *im, int32_t at, uint16_t id)
 
 static FILE *open_serial(const char *dir, uint16_t id)
 {
-	char path[4096];
+	char path[SERIAL_PATH_MAX];
 	FILE *f;
-	snprintf(path, sizeof(path), "%s/mote-%u.bin", dir, id);
+	if (snprintf(path, sizeof(path), "%s/mote-%u.bin", dir, id) >= (int)sizeof(path))
+		input_error("--serial-dir %s is too long for its files' names", dir);
 	f = fopen(path, "wb");
 	if (!f)
 		input_error("cannot write %s: %s", path, strerror(errno));
@@ -1345,6 +1351,10 @@ int main(int argc, char **argv)
 		input_error("cannot write %s: %s", led_trace, strerror(errno));
 	if (serial_dir) {
 		struct stat sb;
+		/* the longest name: D/mote-65534.bin */
+		if (strlen(serial_dir) + sizeof("/mote-65534.bin") > SERIAL_PATH_MAX)
+			input_error("--serial-dir %s is too long: its files' names would pass %d characters",
+				    serial_dir, SERIAL_PATH_MAX - 1);
 		if (stat(serial_dir, &sb) != 0 && mkdir(serial_dir, 0777) != 0)
 			input_error("cannot make --serial-dir %s: %s", serial_dir, strerror(errno));
 		if (stat(serial_dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
