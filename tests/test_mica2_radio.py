@@ -136,6 +136,11 @@ def test_bad_crc_and_over_long_frames_are_dropped(images, tmp_path):
                            spi_trace=str(trace))
     assert per_mote(report)[2]["stop"] == "running"
     starts = [int(line.split()[2]) for line in trace.read_text().splitlines()]
+    # The bad-CRC frames did reach mote 2's radio whole (the channel counts a
+    # frame heard when its length's worth of bytes came through; an
+    # over-long one never does): the engine, not the air, dropped them.
+    complete = sum(1 for i in range(len(starts)) if i % 3 != 2)
+    assert per_mote(report)[2]["frames_heard"] >= complete - 1
     assert len(starts) >= 30
     # RadioCounter reports every 10,240 binary ms, i.e. at 10 s: the good
     # frames (every third, from the first) sent by then.

@@ -50,11 +50,10 @@ def build():
 
 
 def build_test_firmware():
-    """The bare-C CC1000 test firmware of tests/c/avr, by role (tx, rx, crash, stack,
-    badmodem, mixed)."""
+    """The bare-C CC1000 test firmware of tests/c/avr, by role (see its Makefile)."""
     _make(TEST_FIRMWARE_DIR, "the CC1000 test firmware")
-    return {role: os.path.join(TEST_FIRMWARE_DIR, "build", "cc1000_%s.elf" % role)
-            for role in ("tx", "rx", "crash", "stack", "badmodem", "mixed")}
+    return {os.path.basename(elf)[len("cc1000_"):-len(".elf")]: elf
+            for elf in sorted(glob.glob(os.path.join(TEST_FIRMWARE_DIR, "build", "cc1000_*.elf")))}
 
 
 def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_trace=None,
@@ -189,9 +188,10 @@ def summary_lines(report):
                   ", loss %g" % report["loss"] if report["loss"] else "",
                   ", boots within %g s" % report["boot_spread"] if report.get("boot_spread") else ""))
     out.append("radio: %d frames sent, %d heard cleanly, missed %d to collisions, %d to loss, "
-               "%d not listening" % (report["frames_sent"], report["frames_heard"],
-                                     report["frames_missed_collision"], report["frames_missed_loss"],
-                                     report["frames_missed_not_listening"]))
+               "%d too weak, %d not listening"
+               % (report["frames_sent"], report["frames_heard"], report["frames_missed_collision"],
+                  report["frames_missed_loss"], report["frames_missed_weak"],
+                  report["frames_missed_not_listening"]))
     for m in report["per_mote"]:
         out.append("")
         state = m["stop"]
@@ -201,11 +201,11 @@ def summary_lines(report):
         booted = " (booted at %.6f s)" % _seconds(m["boot_cycle"]) if m.get("boot_cycle") else ""
         out.append("mote %d (%s)%s: %s" % (m["id"], m["image"], booted, state))
         out.append("  packets: sent %d frame%s (%d bad CRC, %d cut short), %d ack%s; heard %d cleanly; "
-                   "missed %d to collisions, %d to loss, %d not listening"
+                   "missed %d to collisions, %d to loss, %d too weak, %d not listening"
                    % (m["frames_sent"], "" if m["frames_sent"] == 1 else "s", m["frames_sent_bad_crc"],
                       m["frames_truncated"], m["acks_sent"], "" if m["acks_sent"] == 1 else "s",
                       m["frames_heard"], m["frames_missed_collision"], m["frames_missed_loss"],
-                      m["frames_missed_not_listening"]))
+                      m["frames_missed_weak"], m["frames_missed_not_listening"]))
         cpu = ["%s %.3f s" % (mode.replace("_", " "), _seconds(m["cpu_%s_cycles" % mode]))
                for mode in CPU_MODES if m.get("cpu_%s_cycles" % mode)]
         out.append("  cpu: duty cycle %.2f %%; %s" % (100.0 * m["cpu_duty_cycle"], ", ".join(cpu)))
@@ -215,7 +215,7 @@ def summary_lines(report):
               for k, v in sorted(m.items()) if k.startswith("radio_tx_cycles_pa_pow_")]
         out.append("  radio: %s%s" % (", ".join(radio) or "never on",
                                       " (TX at %s)" % ", ".join(pa) if pa else ""))
-        out.append("  stack: %d bytes at most (RAM above .bss, which ends at 0x%04x)"
+        out.append("  stack: %d bytes at most (RAM above the static data, which ends at 0x%04x)"
                    % (m["stack_max_bytes"], m["bss_end"]))
         for struct, fields in sorted(m.get("serial", {}).items()):
             shown = ", ".join("%s %s" % (k, v) for k, v in fields.items() if k != "count")
