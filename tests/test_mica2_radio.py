@@ -314,20 +314,30 @@ def test_split_control_and_send_semantics_in_the_simulator(tmp_path):
 def tuned():
     return {
         "868": build("manual-868", "-DCC1K_MANUAL_FREQ=868000000"),
+        "315": build("manual-315", "-DCC1K_MANUAL_FREQ=315000000"),
         "914": build("preset-914", "-DCC1K_DEFAULT_FREQ=CC1K_914_077_MHZ"),
     }
 
 
-@pytest.mark.parametrize("band,hz", [("868", 868000000), ("914", 914077000)])
-def test_tuned_motes_hear_each_other_on_their_channel(images, tuned, tmp_path, band, hz):
+# The receiver's LO sits on half steps of the reference (f_ref / 2 = 7.3728 MHz
+# / REFDIV), and at 315 MHz only the coarse references 12-14 give frequency
+# words the synthesizer takes: the best there is 179 kHz from 315.000 MHz
+# (TinyOS's own 315 MHz preset, 315.179, is that channel).
+@pytest.mark.parametrize("band,hz,within", [("868", 868000000, 5000), ("914", 914077000, 5000),
+                                            ("315", 315000000, 200000)])
+def test_tuned_motes_hear_each_other_on_their_channel(images, tuned, tmp_path, band, hz, within):
     report, _ = net(["1-2=%s" % tuned[band]], 3, tmp_path, reports=False, boot_spread=0.5)
     for m in report["per_mote"]:
-        # Within one synthesizer step of the wanted channel, both tones
-        # centred on it.
-        assert abs(m["radio_rx_frequency_hz"] - hz) < 5000, m["radio_rx_frequency_hz"]
+        # Near the wanted channel, both tones centred on the one tuned.
+        assert abs(m["radio_rx_frequency_hz"] - hz) < within, m["radio_rx_frequency_hz"]
         assert abs(m["radio_tx_frequency_hz"] - m["radio_rx_frequency_hz"]) < 2000
         assert m["radio_calibrations"] == 2
         assert m["frames_heard"] >= 8
+        # Both synthesizer words within the range the chip takes.
+        regs = dict(kv.split("=") for kv in m["radio_registers"].split())
+        for first in ("01", "04"):
+            word = int("".join(regs["%02x" % (int(first, 16) + i)] for i in range(3)), 16)
+            assert 4194304 <= word <= 16751615, (first, word)
     # A mote on 434.845 MHz hears none of it.
     report, _ = net(["1=%s" % tuned[band], "2=%s" % images["listen"]], 3, tmp_path, reports=False)
     assert per_mote(report)[2]["frames_heard"] == 0 and per_mote(report)[1]["frames_sent"] >= 8

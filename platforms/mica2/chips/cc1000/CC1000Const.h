@@ -64,6 +64,9 @@ enum {
 #define CC1K_XTAL_HZ 14745600UL
 #define CC1K_IF_HZ 150000UL
 #define CC1K_FSK_SEPARATION_HZ 64000UL
+/* The range of frequency words the synthesizer takes. */
+#define CC1K_FREQ_MIN 4194304UL
+#define CC1K_FREQ_MAX 16751615UL
 
 /* Presets: the registers 0x01..0x0C, MATCH, the CURRENT values for receive
  * and transmit, and the output power, as the datasheet's application

@@ -108,12 +108,19 @@ implementation {
 
     if (hz < 300000000UL || hz > 1000000000UL)
       return 0;
+    bestRefdiv = 0;
     for (refdiv = 6; refdiv <= 14; refdiv++) {
       /* Half steps of the reference: (2 * lo * refdiv / 14745600), rounded. */
       uint32_t halfSteps = (word(lo, refdiv) + 4096) / 8192;
       uint32_t tuned = halfSteps * (CC1K_XTAL_HZ / 2 / refdiv)
                      + halfSteps * ((CC1K_XTAL_HZ / 2) % refdiv) / refdiv;
       uint32_t error = tuned > lo ? tuned - lo : lo - tuned;
+      /* The synthesizer takes words of CC1K_FREQ_MIN..CC1K_FREQ_MAX only,
+       * which rules out the coarse references at the low bands. */
+      uint32_t lowTone = word(tuned - CC1K_IF_HZ - CC1K_FSK_SEPARATION_HZ / 2, refdiv) - 8192;
+      if ((halfSteps - 1) * 8192 < CC1K_FREQ_MIN || (halfSteps - 1) * 8192 > CC1K_FREQ_MAX
+          || lowTone < CC1K_FREQ_MIN || lowTone > CC1K_FREQ_MAX)
+        continue;
       if (error < bestError) {
         bestError = error;
         bestRefdiv = refdiv;
@@ -121,6 +128,8 @@ implementation {
         bestHalfSteps = halfSteps;
       }
     }
+    if (bestRefdiv == 0)
+      return 0;
     freqA = (bestHalfSteps - 1) * 8192;
     freqB = word(bestLo - CC1K_IF_HZ - CC1K_FSK_SEPARATION_HZ / 2, bestRefdiv) - 8192;
     fsep = (uint16_t)word(CC1K_FSK_SEPARATION_HZ, bestRefdiv);
