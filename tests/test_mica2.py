@@ -318,3 +318,24 @@ def test_capture_decoding_names_corrupt_frames():
     raw[-2] ^= 1
     with pytest.raises(ValueError, match="1 bad CRC"):
         m2.decode_stream(bytes(raw))
+
+
+# --- sleep modes ---------------------------------------------------------------------
+
+def test_blink_sleeps_in_power_save(blink_run):
+    """Only Timer0, on the 32 kHz crystal, can wake Blink: McuSleepC picks
+    power-save (simavr's reset state has a UART on, which would mean IDLE;
+    the harness resets it as the chip does)."""
+    r = blink_run.report
+    cycles = int(r["cycles"])
+    assert int(r["cpu_power_save_cycles"]) > 0.99 * cycles
+    assert int(r["cpu_idle_cycles"]) == 0
+    assert 0 < int(r["cpu_active_cycles"]) < 0.01 * cycles
+
+
+def test_serial_counter_sleeps_in_idle(counter_run):
+    """With the UART's receiver on, the MCU may only idle between bytes."""
+    r = counter_run.report
+    cycles = int(r["cycles"])
+    assert int(r["cpu_idle_cycles"]) > 0.95 * cycles
+    assert int(r["cpu_power_save_cycles"]) == 0

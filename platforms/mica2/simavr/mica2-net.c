@@ -75,6 +75,8 @@
 #include <simavr/sim_io.h>
 #include <simavr/sim_cycle_timers.h>
 #include <simavr/avr_ioport.h>
+
+#include "mica2_mcu.h"
 #include <simavr/avr_uart.h>
 #include <simavr/avr_spi.h>
 #include <simavr/avr_adc.h>
@@ -98,9 +100,6 @@
 #define A_SPCR 0x2D
 #define A_SPDR 0x2F
 #define A_ADMUX 0x27
-#define A_MCUCR 0x55
-#define A_UCSR0B 0x2A
-#define A_UCSR1B 0x9A
 #define A_SPL 0x5D
 #define A_SPH 0x5E
 #define SPCR_SPE 0x40
@@ -112,11 +111,6 @@ static const char *prog = "mica2-net";
 /* Led0 red PA2, Led1 green PA1, Led2 yellow PA0 */
 static const int led_bit[3] = { 2, 1, 0 };
 
-/* MCUCR SM2..0 -> sleep mode names (4 and 5 are reserved) */
-static const char *const sleep_names[8] = {
-	"idle", "adc_noise_reduction", "power_down", "power_save",
-	"reserved4", "reserved5", "standby", "extended_standby",
-};
 
 enum { MOTE_RUNNING, MOTE_HALTED, MOTE_CRASHED, MOTE_FAILED };
 static const char *const state_names[] = { "running", "halted", "crashed", "failed" };
@@ -144,7 +138,7 @@ struct mote {
 	uint64_t boot_cycle;		/* the mote is off (held in reset) until then */
 
 	/* CPU */
-	uint64_t sleep_cycles[8];
+	uint64_t sleep_cycles[MICA2_SLEEP_MODES];
 	uint64_t end_cycle;
 
 	/* LEDs */
@@ -493,9 +487,7 @@ static void stop_mote(struct mote *mo, int state, const char *fmt, ...)
 static void on_sleep(avr_t *avr, avr_cycle_count_t how_long)
 {
 	struct mote *mo = mote_of(avr);
-	uint8_t mcucr = avr->data[A_MCUCR];
-	int mode = ((mcucr >> 2) & 1) << 2 | ((mcucr >> 4) & 1) << 1 | ((mcucr >> 3) & 1);
-	mo->sleep_cycles[mode] += 1 + how_long;
+	mo->sleep_cycles[mica2_sleep_mode(avr)] += 1 + how_long;
 }
 
 static void led_update(struct mote *mo)
@@ -750,10 +742,7 @@ static void setup_mote(struct mote *mo, const char *serial_dir)
 	avr->vcc = avr->avcc = avr->aref = SUPPLY_MV;
 	avr->sleep = on_sleep;
 	avr->custom.data = mo;
-	/* simavr's UART reset sets TXEN (for printf debugging); the chip resets
-	 * UCSRnB to 0, and TinyOS's sleep-mode choice reads it. */
-	avr->data[A_UCSR0B] = 0;
-	avr->data[A_UCSR1B] = 0;
+	mica2_reset_as_the_chip(avr);
 
 	/* Paint the RAM above the static data for the stack high-water mark. */
 	for (unsigned a = im->static_end; a <= RAMEND; a++)
@@ -1005,15 +994,15 @@ static void report_mote(const struct mote *mo)
 	}
 	out_u64("boot_cycle", mo->boot_cycle);
 	out_u64("cycles", total);
-	for (int i = 0; i < 8; i++)
+	for (int i = 0; i < MICA2_SLEEP_MODES; i++)
 		asleep += mo->sleep_cycles[i];
 	if (asleep > total)
 		asleep = total;
 	out_u64("cpu_active_cycles", total - asleep);
-	for (int i = 0; i < 8; i++) {
+	for (int i = 0; i < MICA2_SLEEP_MODES; i++) {
 		if ((i == 4 || i == 5) && !mo->sleep_cycles[i])
 			continue;
-		snprintf(name, sizeof(name), "cpu_%s_cycles", sleep_names[i]);
+		snprintf(name, sizeof(name), "cpu_%s_cycles", mica2_sleep_names[i]);
 		out_u64(name, mo->sleep_cycles[i]);
 	}
 	out_double("cpu_duty_cycle", total ? (double)(total - asleep) / (double)total : 0.0, 6);

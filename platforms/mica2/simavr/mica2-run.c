@@ -13,7 +13,8 @@
  *   led: CYCLE INDEX on|off     a LED pin changed (on = pin low)
  *   uart: [CYCLE ]HEX           a byte written to UART0 (with --uart)
  *   ...then the report: firmware, mcu, frequency, cycles, stop, uart_bytes,
- *   [uart_input_bytes,] led_changes.
+ *   [uart_input_bytes,] led_changes, and the CPU cycles active and in each
+ *   sleep mode (cpu_active_cycles, cpu_idle_cycles, cpu_power_save_cycles...).
  *
  * Sleeping is simulated as fast as possible (simavr's default sleeps in
  * real time). Timer0 in asynchronous mode needs nothing here: Debian's
@@ -34,6 +35,8 @@
 #include <simavr/sim_io.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_uart.h>
+
+#include "mica2_mcu.h"
 
 #define DEFAULT_MCU "atmega128"
 #define DEFAULT_HZ 7372800UL
@@ -61,6 +64,7 @@ static struct {
 	size_t input_len, input_pos;
 	avr_cycle_count_t byte_cycles;
 	avr_irq_t *uart_rx;
+	uint64_t sleep_cycles[MICA2_SLEEP_MODES];
 } run;
 
 static void usage_error(const char *fmt, ...)
@@ -168,11 +172,11 @@ static avr_cycle_count_t at_limit(avr_t *avr, avr_cycle_count_t when, void *para
 	return 0;
 }
 
-/* Simulated sleep takes no real time. */
-static void no_sleep(avr_t *avr, avr_cycle_count_t how_long)
+/* Simulated sleep takes no real time; it is counted by sleep mode. simavr
+ * advances the clock by 1 + how_long cycles for each call. */
+static void on_sleep(avr_t *avr, avr_cycle_count_t how_long)
 {
-	(void)avr;
-	(void)how_long;
+	run.sleep_cycles[mica2_sleep_mode(avr)] += 1 + how_long;
 }
 
 static void read_input(const char *path)
@@ -318,7 +322,8 @@ int main(int argc, char **argv)
 	avr_load_firmware(avr, &firmware);
 	/* The image carries no .mmcu section: the clock is ours to give. */
 	avr->frequency = (uint32_t)frequency;
-	avr->sleep = no_sleep;
+	avr->sleep = on_sleep;
+	mica2_reset_as_the_chip(avr);
 
 	/* UART0: no console echo, and no real-time pause when the firmware
 	 * polls the status register. */
@@ -365,6 +370,17 @@ int main(int argc, char **argv)
 	if (input_path)
 		printf("uart_input_bytes: %zu\n", run.input_pos);
 	printf("led_changes: %" PRIu64 "\n", run.led_changes);
+	{
+		uint64_t asleep = 0;
+		for (int i = 0; i < MICA2_SLEEP_MODES; i++)
+			asleep += run.sleep_cycles[i];
+		if (asleep > avr->cycle)
+			asleep = avr->cycle;
+		printf("cpu_active_cycles: %" PRIu64 "\n", (uint64_t)avr->cycle - asleep);
+		for (int i = 0; i < MICA2_SLEEP_MODES; i++)
+			if (run.sleep_cycles[i] || (i != 4 && i != 5))
+				printf("cpu_%s_cycles: %" PRIu64 "\n", mica2_sleep_names[i], run.sleep_cycles[i]);
+	}
 	fflush(stdout);
 	avr_terminate(avr);
 	return state == cpu_Crashed ? 1 : 0;
