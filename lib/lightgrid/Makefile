@@ -2,6 +2,9 @@
 #   make            build/liblightgrid.so (for ctypes) and build/lightgrid-gen
 #   make avr-check  compile the three library sources with avr-gcc (Mica2)
 #   make clean
+# Tools are written under a temporary name and renamed into place: builds
+# run in parallel (test workers, sweeps), and one may execute a tool while
+# another writes it ("Text file busy").
 CC ?= gcc
 AVR_CC ?= avr-gcc
 CFLAGS ?= -O2 -Wall -Wextra -std=c99
@@ -14,11 +17,11 @@ all: build/liblightgrid.so build/lightgrid-gen
 
 build/liblightgrid.so: $(SRCS) $(HDRS) Makefile
 	@mkdir -p build
-	$(CC) $(CFLAGS) -fPIC -shared -o $@ $(SRCS)
+	$(CC) $(CFLAGS) -fPIC -shared -o $@.$$$$.tmp $(SRCS) && mv -f $@.$$$$.tmp $@
 
 build/lightgrid-gen: gen/lightgrid-gen.c $(SRCS) $(HDRS) Makefile
 	@mkdir -p build
-	$(CC) $(CFLAGS) -o $@ gen/lightgrid-gen.c $(SRCS)
+	$(CC) $(CFLAGS) -o $@.$$$$.tmp gen/lightgrid-gen.c $(SRCS) && mv -f $@.$$$$.tmp $@
 
 avr-check: $(SRCS) $(HDRS)
 	@mkdir -p build/avr
