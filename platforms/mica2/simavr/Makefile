@@ -10,12 +10,12 @@ LDLIBS = -lsimavr -lelf
 
 all: build/mica2-run build/mica2-net
 
-build/mica2-run: mica2-run.c mica2_mcu.h
+build/mica2-run: mica2-run.c mica2_mcu.h harness.h
 	@mkdir -p build
 	$(CC) $(CFLAGS) -o $@ $< $(LDLIBS)
 
 NET_SOURCES = mica2-net.c cc1000_model.c channel.c
-build/mica2-net: $(NET_SOURCES) cc1000_model.h channel.h mica2_mcu.h
+build/mica2-net: $(NET_SOURCES) cc1000_model.h channel.h mica2_mcu.h harness.h
 	@mkdir -p build
 	$(CC) $(CFLAGS) -o $@ $(NET_SOURCES) $(LDLIBS) -lm
 

@@ -76,6 +76,7 @@
 #include <simavr/sim_cycle_timers.h>
 #include <simavr/avr_ioport.h>
 
+#include "harness.h"
 #include "mica2_mcu.h"
 #include <simavr/avr_uart.h>
 #include <simavr/avr_spi.h>
@@ -181,23 +182,15 @@ static struct {
 static void usage_error(const char *fmt, ...)
 {
 	va_list ap;
-	fprintf(stderr, "%s: ", prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fprintf(stderr, " (try %s --help)\n", prog);
-	exit(EXIT_USAGE);
+	harness_vdie(prog, EXIT_USAGE, 1, fmt, ap);
 }
 
 static void input_error(const char *fmt, ...)
 {
 	va_list ap;
-	fprintf(stderr, "%s: ", prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-	exit(EXIT_USAGE);
+	harness_vdie(prog, EXIT_USAGE, 0, fmt, ap);
 }
 
 static void help(void)

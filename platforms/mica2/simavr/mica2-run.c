@@ -36,6 +36,7 @@
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_uart.h>
 
+#include "harness.h"
 #include "mica2_mcu.h"
 
 #define DEFAULT_MCU "atmega128"
@@ -70,23 +71,15 @@ static struct {
 static void usage_error(const char *fmt, ...)
 {
 	va_list ap;
-	fprintf(stderr, "%s: ", prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fprintf(stderr, " (try %s --help)\n", prog);
-	exit(EXIT_USAGE);
+	harness_vdie(prog, EXIT_USAGE, 1, fmt, ap);
 }
 
 static void fail(const char *fmt, ...)
 {
 	va_list ap;
-	fprintf(stderr, "%s: ", prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
-	va_end(ap);
-	fputc('\n', stderr);
-	exit(1);
+	harness_vdie(prog, 1, 0, fmt, ap);
 }
 
 static void help(void)
