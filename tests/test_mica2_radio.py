@@ -13,6 +13,7 @@ import pytest
 
 import mica2_helpers as m2
 from drl import chip, dump, messages, simrun
+from tinyos import serial
 
 APP = "tests/RadioCounter"
 HEADER = os.path.join(m2.APPS, "tests", "RadioCounter", "RadioCounter.h")
@@ -98,16 +99,6 @@ def test_frame_on_the_spi_stream_decodes(images, tmp_path):
         assert f["rest"][:2] == b"\xaa\xaa" and len(f["rest"]) <= 3
 
 
-def crc16(data):
-    crc = 0
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1021) if crc & 0x8000 else crc << 1
-            crc &= 0xFFFF
-    return crc
-
-
 def decode_frame(burst):
     """Fields of the frame in one transmit burst, or None if it holds none."""
     i = 0
@@ -122,7 +113,7 @@ def decode_frame(burst):
     return {"preamble": i, "dest": int.from_bytes(header[0:2], "big"),
             "source": int.from_bytes(header[2:4], "big"), "length": length, "group": header[5],
             "type": header[6], "payload": payload, "rest": burst[i + 11 + length:],
-            "crc_ok": len(crc) == 2 and crc[0] | crc[1] << 8 == crc16(header + payload)}
+            "crc_ok": len(crc) == 2 and crc[0] | crc[1] << 8 == serial.crc16(header + payload)}
 
 
 def test_bad_crc_and_over_long_frames_are_dropped(images, tmp_path):
