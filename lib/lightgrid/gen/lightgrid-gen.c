@@ -52,6 +52,93 @@ static void put_int_define(FILE *f, const char *name, int32_t v)
     fprintf(f, "#define %s %ld\n", name, (long)v);
 }
 
+/* FNV-1a over the fields that define the room's rewards, in a fixed order
+ * (not the name): two images agree on the setting when their tags agree. */
+static uint16_t setting_tag(const lg_setting_t *s)
+{
+  uint32_t h = 2166136261u;
+  int32_t v[3 + 2 * LG_MAX_MOTES + LG_LEVELS * 2 + 3 + LG_MAX_MOTES];
+  size_t n = 0, i;
+  v[n++] = s->rows;
+  v[n++] = s->cols;
+  v[n++] = s->motes;
+  for (i = 0; i < s->motes; i++) {
+    v[n++] = s->row[i];
+    v[n++] = s->col[i];
+  }
+  for (i = 0; i < LG_LEVELS; i++) {
+    v[n++] = s->radius[i];
+    v[n++] = s->cost[i];
+  }
+  v[n++] = s->lit_once;
+  v[n++] = s->overlit;
+  v[n++] = s->dark;
+  for (i = 0; i < s->motes; i++)
+    v[n++] = s->stochastic[i];
+  for (i = 0; i < n; i++)
+    for (int b = 0; b < 4; b++) {
+      h ^= (uint8_t)((uint32_t)v[i] >> (8 * b));
+      h *= 16777619u;
+    }
+  return (uint16_t)(h ^ (h >> 16));
+}
+
+static void put_array(FILE *f, const char *field, const uint8_t *a, int n)
+{
+  fprintf(f, "  .%s = {", field);
+  for (int i = 0; i < n; i++)
+    fprintf(f, "%s %u", i ? "," : "", a[i]);
+  fprintf(f, " }, \\\n");
+}
+
+/* The whole setting as an lg_setting_t initializer, for a room node that
+ * evaluates the room itself. */
+static void write_initializer(FILE *f, const lg_setting_t *s)
+{
+  fprintf(f, "/* The setting itself (lightgrid.h's lg_setting_t), for the room node. */\n");
+  fprintf(f, "#define LG_SETTING_INIT { \\\n  .name = LG_SETTING_NAME, .rows = %u, .cols = %u, .motes = %u, \\\n",
+          s->rows, s->cols, s->motes);
+  put_array(f, "row", s->row, s->motes);
+  put_array(f, "col", s->col, s->motes);
+  put_array(f, "radius", s->radius, LG_LEVELS);
+  fprintf(f, "  .lit_once = %ld, .overlit = %ld, .dark = %ld, \\\n", (long)s->lit_once,
+          (long)s->overlit, (long)s->dark);
+  fprintf(f, "  .cost = { %ld, %ld, %ld }, \\\n", (long)s->cost[0], (long)s->cost[1], (long)s->cost[2]);
+  fprintf(f, "  .stochastic = {");
+  for (int i = 0; i < s->motes; i++)
+    fprintf(f, "%s %u", i ? "," : "", s->stochastic[i]);
+  fprintf(f, " } }\n");
+  {
+    /* The optimal set, computed here: evaluating 3^n joint actions takes a
+     * Mica2 seconds. */
+    uint32_t joints = lg_joint_count(s), j;
+    uint8_t levels[LG_MAX_MOTES], bits[(6561 + 7) / 8] = { 0 };
+    lg_outcome_t out;
+    int32_t best = INT32_MIN;
+    for (j = 0; j < joints; j++) {
+      lg_joint_levels(s, j, levels);
+      lg_room_eval(s, levels, &out);
+      if (out.global > best)
+        best = out.global;
+    }
+    for (j = 0; j < joints; j++) {
+      lg_joint_levels(s, j, levels);
+      lg_room_eval(s, levels, &out);
+      if (out.global == best)
+        bits[j / 8] |= (uint8_t)(1u << (j % 8));
+    }
+    fprintf(f, "/* The optimal joint actions: bit j %% 8 of byte j / 8 for joint index j. */\n");
+    fprintf(f, "#define LG_SETTING_OPTIMAL_BYTES %u\n", (unsigned)((joints + 7) / 8));
+    fprintf(f, "#define LG_SETTING_OPTIMAL {");
+    for (j = 0; j < (joints + 7) / 8; j++)
+      fprintf(f, "%s%s0x%02x", j ? "," : "", j % 12 == 11 ? " \\\n  " : " ", bits[j]);
+    fprintf(f, " }\n");
+  }
+  fprintf(f, "/* A 16-bit digest of the setting (not its name): the room node's beacon\n"
+             " * carries it, so a mote built for another setting notices. */\n");
+  fprintf(f, "#define LG_SETTING_TAG 0x%04x\n\n", setting_tag(s));
+}
+
 static void write_header(FILE *f, const char *source, const lg_setting_t *s)
 {
   int32_t lmin, lmax, gmin, gmax;
@@ -85,7 +172,9 @@ static void write_header(FILE *f, const char *source, const lg_setting_t *s)
   put_int_define(f, "LG_SETTING_LOCAL_REWARD_MAX", lmax);
   put_int_define(f, "LG_SETTING_GLOBAL_REWARD_MIN", gmin);
   put_int_define(f, "LG_SETTING_GLOBAL_REWARD_MAX", gmax);
-  fprintf(f, "\n#endif\n");
+  fprintf(f, "\n");
+  write_initializer(f, s);
+  fprintf(f, "#endif\n");
 }
 
 int main(int argc, char **argv)
