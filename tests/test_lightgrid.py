@@ -78,9 +78,14 @@ def test_serial_counters_equal_the_simulators_tallies(short_run):
         # The radio is switched off before the final report, so its time is the whole run's.
         assert abs(final["radio_rx_ms"] - 1000 * m["seconds"]["radio_rx"]) <= 1
         assert abs(final["radio_tx_ms"] - 1000 * m["seconds"]["radio_tx"]) <= 1
-        # The CPU goes on working after it wrote the report: sending the report
-        # itself, a few dozen events of 500 cycles (68 us) each.
-        assert 0 <= 1000 * m["seconds"]["cpu_active"] - final["cpu_ms"] < 6
+        # The CPU goes on working after it wrote the report: sending it and the
+        # traffic reports after it (the learner's kinds and the room's three),
+        # a few dozen events of 500 cycles (68 us) each per report.
+        assert 0 <= 1000 * m["seconds"]["cpu_active"] - final["cpu_ms"] < 20
+        assert final["lost"] == 0
+        # The built-in room starts every iteration for every mote: one start per
+        # iteration (the experiment's motes all boot before the first).
+        assert m["room_traffic"]["beacon"]["received"] == 2500
         sent = sum(t["sent"] for t in m["traffic"])
         received = sum(t["received"] for t in m["traffic"])
         assert sent == m["radio"]["tx_packets"]

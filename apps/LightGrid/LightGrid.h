@@ -4,7 +4,7 @@
 /* The serial reports of the light-grid application. Every
  * LIGHTGRID_REPORT_EVERY iterations (and after the last one) each mote sends
  * one lightgrid_status and then one lightgrid_traffic per message kind of its
- * learner. scripts/lightgrid decodes them with nescc-mig from these structs. */
+ * learner, then one per kind of its traffic with the room. scripts/lightgrid decodes them with nescc-mig from these structs. */
 
 /* (The iteration period, LIGHTGRID_PERIOD_MS, is set in LightGridP.nc: it
  * depends on the learner.) */
@@ -21,8 +21,18 @@ enum {
   LIGHTGRID_STOP_RETRY_MS = 10,
   AM_LIGHTGRID_STATUS = 0x50,
   AM_LIGHTGRID_TRAFFIC = 0x51,
+  AM_LIGHTGRID_ERROR = 0x57,  /* from a LightGrid or a RoomNode image */
   LIGHTGRID_SETTLED = 1,      /* flags */
   LIGHTGRID_FINAL = 2,
+  /* The kinds of lightgrid_traffic that count the mote's traffic with the
+   * room (RoomProtocol.h's ROOM_KIND_*), apart from the learner's. */
+  LIGHTGRID_ROOM_KIND = 0x80,
+
+  /* lightgrid_error codes */
+  LIGHTGRID_NOT_A_MOTE = 1,   /* a LightGrid image on a node that is no mote of its setting */
+  LIGHTGRID_NOT_ROOM_NODE = 2,/* a RoomNode image on a node other than 0 */
+  LIGHTGRID_FOREIGN_ROOM = 3, /* the room heard plays another setting */
+  LIGHTGRID_NO_ROOM = 4,      /* no beacon for ROOM_SILENCE_MS since the radio started */
 };
 
 typedef nx_struct lightgrid_status {
@@ -31,7 +41,8 @@ typedef nx_struct lightgrid_status {
   nx_uint32_t cpu_ms;         /* CPU active since boot */
   nx_uint32_t radio_tx_ms;
   nx_uint32_t radio_rx_ms;    /* receiving or listening */
-  nx_uint16_t overruns;       /* iteration ticks skipped: the last update was still running */
+  nx_uint16_t overruns;       /* iterations started while the last update was still running */
+  nx_uint16_t lost;           /* acted, and the room's answer never came: update skipped */
   nx_uint8_t state;           /* the light class the mote is in now */
   nx_uint8_t action;          /* the level it chose last */
   nx_uint8_t greedy;          /* its greedy action in `state` */
@@ -40,7 +51,7 @@ typedef nx_struct lightgrid_status {
 
 typedef nx_struct lightgrid_traffic {
   nx_uint32_t iteration;
-  nx_uint8_t kind;            /* the learner's message kind */
+  nx_uint8_t kind;            /* the learner's message kind, or LIGHTGRID_ROOM_KIND + a room kind */
   nx_uint32_t sent;
   nx_uint32_t received;
   nx_uint32_t missed;         /* waited for and not received in time */
@@ -49,5 +60,15 @@ typedef nx_struct lightgrid_traffic {
   nx_uint32_t bytes_sent;
   nx_uint32_t bytes_received;
 } lightgrid_traffic_t;
+
+/* Sent at boot by an image on the wrong node, and by a mote that hears no
+ * room or a room of another setting (every ROOM_SILENCE_MS while it lasts). */
+typedef nx_struct lightgrid_error {
+  nx_uint8_t code;
+  nx_uint16_t node;           /* TOS_NODE_ID */
+  nx_uint8_t motes;           /* the image's setting: its motes */
+  nx_uint16_t tag;            /* and its LG_SETTING_TAG */
+  nx_uint16_t heard;          /* LIGHTGRID_FOREIGN_ROOM: the room's tag */
+} lightgrid_error_t;
 
 #endif

@@ -1,29 +1,26 @@
 #include "LightGrid.h"
-#include "Drl.h"
+#include "LightGridPeriod.h"
+#include "RoomProtocol.h"
 
-/* The iteration period: the learner's own (DRL_PERIOD_MS) if it needs longer. */
-#ifndef LIGHTGRID_PERIOD_MS
-#ifdef DRL_PERIOD_MS
-#define LIGHTGRID_PERIOD_MS DRL_PERIOD_MS
-#else
-#define LIGHTGRID_PERIOD_MS 250
-#endif
-#endif
-
-/* One mote of the light grid. Every LIGHTGRID_PERIOD_MS: choose a level,
- * light the lamp (the LEDs show it), and hand the room's answer to the
- * learner. A node that is not a mote of the setting (node 0 is the room's)
- * stays idle. */
+/* One mote of the light grid. The room starts each iteration; the mote
+ * chooses a level, lights the lamp (the LEDs show it), and hands the room's
+ * answer to the learner. An iteration that starts while the learner is still
+ * busy with the last one is taken up as soon as it is done; an act that the
+ * room never answers costs that iteration's update (counted as `lost`). An
+ * image on a node that is not a mote of the setting (node 0 is the room's)
+ * says so on its serial port and does nothing else. */
 module LightGridP @safe() {
   uses {
     interface Boot;
-    interface Timer<TMilli> as Iteration;
+    interface Timer<TMilli> as Watch;
     interface Room;
+    interface TrafficLog as RoomLog;
     interface Learner;
     interface SplitControl as RadioControl;
     interface SplitControl as SerialControl;
     interface AMSend as StatusSend;
     interface AMSend as TrafficSend;
+    interface AMSend as ErrorSend;
     interface TrafficLog;
     interface ActivityTime;
     interface Leds;
@@ -35,48 +32,78 @@ implementation {
   int32_t pendingReward;
   uint8_t state, nextState;
   uint8_t action, greedy;
-  uint16_t overruns;
+  uint16_t overruns, lost;
   uint16_t unchangedFor;      /* iterations the greedy action has stayed the same */
-  bool waiting;               /* acted; the iteration's update is not done */
+  bool observing;             /* acted; the room's answer has not come */
+  bool learning;              /* the learner is updating */
+  bool startPending;          /* an iteration started while it was */
+  uint8_t pendingState;
+  bool heardRoom;             /* a start since the last Watch tick */
   bool last;                  /* the iteration in progress is the experiment's last */
   bool finished;
 
-  message_t statusMsg, trafficMsg;
+  message_t statusMsg, trafficMsg, errorMsg;
   bool reporting;
   bool reportPending;         /* a report fell due while the last one was going out */
-  uint8_t trafficKind;        /* the next kind to report */
+  uint8_t trafficKind;        /* the next kind to report: the learner's, then the room's */
   uint32_t reportIteration;
+  uint8_t errorCode;
+  uint16_t errorHeard;
+  bool errorSending;
 
   void iterationDone();
   void finish();
   void sendStatus();
   void sendTraffic();
+  void reportError(uint8_t code, uint16_t heard);
 
   bool member() {
     return TOS_NODE_ID >= 1 && TOS_NODE_ID <= DRL_AGENTS;
   }
 
+  /* In a simulation whose node 0 runs the room node's image as well (make
+   * sim ROOM=node), node 0 is not this application's. */
+  bool bystander() {
+#ifdef LIGHTGRID_WITH_ROOM_NODE
+    return TOS_NODE_ID == ROOM_NODE;
+#else
+    return FALSE;
+#endif
+  }
+
   event void Boot.booted() {
-    if (!member())
+    if (bystander())
       return;
     call SerialControl.start();
+    if (!member()) {
+      call Leds.set(LEDS_LED0 | LEDS_LED1 | LEDS_LED2);
+      return;
+    }
     call RadioControl.start();
   }
 
   event void RadioControl.startDone(error_t err) {
-    if (err != SUCCESS)
+    if (!member() || bystander())
+      return;
+    if (err != SUCCESS) {
       call RadioControl.start();
-    else if (!finished)
-      call Iteration.startPeriodic(LIGHTGRID_PERIOD_MS);
+    } else if (!finished) {
+      call Room.join(LIGHTGRID_PERIOD_MS);
+      call Watch.startPeriodic(ROOM_SILENCE_MS);
+    }
   }
 
   event void SerialControl.startDone(error_t err) {
+    if (bystander())
+      return;
     if (err != SUCCESS)
       call SerialControl.start();
+    else if (!member())
+      reportError(LIGHTGRID_NOT_A_MOTE, 0);
   }
 
   event void RadioControl.stopDone(error_t err) {
-    if (finished)
+    if (finished && member() && !bystander())
       sendStatus();
   }
   event void SerialControl.stopDone(error_t err) { }
@@ -91,22 +118,24 @@ implementation {
   void finish() {
     error_t err = call RadioControl.stop();
     if (err == EBUSY)
-      call Iteration.startOneShot(LIGHTGRID_STOP_RETRY_MS);
+      call Watch.startOneShot(LIGHTGRID_STOP_RETRY_MS);
     else if (err != SUCCESS)
       sendStatus();
   }
 
-  event void Iteration.fired() {
-    uint8_t g;
+  event void Watch.fired() {
     if (finished) {
       finish();
       return;
     }
-    if (waiting) {
-      if (overruns < 0xffff)
-        overruns++;
-      return;
-    }
+    if (!heardRoom)
+      reportError(LIGHTGRID_NO_ROOM, 0);
+    heardRoom = FALSE;
+  }
+
+  void begin(uint8_t s) {
+    uint8_t g;
+    state = s;
     action = call Learner.choose(state);
     g = call Learner.greedy(state);
     if (g == greedy) {
@@ -117,17 +146,44 @@ implementation {
       unchangedFor = 0;
     }
     if (call Room.act(action, greedy) == SUCCESS) {
-      waiting = TRUE;
+      observing = TRUE;
       showLevel(action);
     }
   }
 
+  event void Room.started(uint32_t iteration, uint8_t s) {
+    heardRoom = TRUE;
+    if (finished)
+      return;
+    if (observing) {
+      observing = FALSE;
+      if (lost < 0xffff)
+        lost++;
+    }
+    if (learning) {
+      if (overruns < 0xffff)
+        overruns++;
+      startPending = TRUE;
+      pendingState = s;
+      return;
+    }
+    begin(s);
+  }
+
   event void Room.observed(uint32_t iteration, uint8_t s, int32_t reward, bool isLast) {
+    if (!observing)
+      return;
+    observing = FALSE;
+    learning = TRUE;
     nextState = s;
     pendingReward = reward;
     last = isLast;
     if (call Learner.learn(iteration, s, reward) != SUCCESS)
       iterationDone();
+  }
+
+  event void Room.foreign(uint16_t tag) {
+    reportError(LIGHTGRID_FOREIGN_ROOM, tag);
   }
 
   event void Learner.learnt(error_t result) {
@@ -144,17 +200,43 @@ implementation {
     rewardTotal = sum;
     state = nextState;
     completed++;
-    waiting = FALSE;
+    learning = FALSE;
     if (last) {
       finished = TRUE;
-      call Iteration.stop();
+      startPending = FALSE;
+      call Watch.stop();
       finish();
-    } else if (completed % LIGHTGRID_REPORT_EVERY == 0) {
+      return;
+    }
+    if (completed % LIGHTGRID_REPORT_EVERY == 0)
       sendStatus();
+    if (startPending) {
+      startPending = FALSE;
+      begin(pendingState);
     }
   }
 
   /* ---- serial reports --------------------------------------------------- */
+
+  void reportError(uint8_t code, uint16_t heard) {
+    lightgrid_error_t* m;
+    if (errorSending)
+      return;
+    m = call ErrorSend.getPayload(&errorMsg, sizeof(lightgrid_error_t));
+    if (m == NULL)
+      return;
+    m->code = code;
+    m->node = TOS_NODE_ID;
+    m->motes = DRL_AGENTS;
+    m->tag = LG_SETTING_TAG;
+    m->heard = heard;
+    if (call ErrorSend.send(AM_BROADCAST_ADDR, &errorMsg, sizeof(lightgrid_error_t)) == SUCCESS)
+      errorSending = TRUE;
+  }
+
+  event void ErrorSend.sendDone(message_t* msg, error_t err) {
+    errorSending = FALSE;
+  }
 
   void reportDone() {
     reporting = FALSE;
@@ -180,6 +262,7 @@ implementation {
     m->radio_tx_ms = call ActivityTime.radioTxMs();
     m->radio_rx_ms = call ActivityTime.radioRxMs();
     m->overruns = overruns;
+    m->lost = lost;
     m->state = state;
     m->action = action;
     m->greedy = call Learner.greedy(state);
@@ -198,18 +281,25 @@ implementation {
   void sendTraffic() {
     lightgrid_traffic_t* m;
     drl_traffic_t t;
-    if (trafficKind >= DRL_MESSAGE_KINDS) {
+    uint8_t kind;
+    if (trafficKind >= DRL_MESSAGE_KINDS + ROOM_KINDS) {
       reportDone();
       return;
     }
     m = call TrafficSend.getPayload(&trafficMsg, sizeof(lightgrid_traffic_t));
-    call TrafficLog.read(trafficKind, &t);
     if (m == NULL) {
       reportDone();
       return;
     }
+    if (trafficKind < DRL_MESSAGE_KINDS) {
+      kind = trafficKind;
+      call TrafficLog.read(kind, &t);
+    } else {
+      kind = LIGHTGRID_ROOM_KIND + (trafficKind - DRL_MESSAGE_KINDS);
+      call RoomLog.read(trafficKind - DRL_MESSAGE_KINDS, &t);
+    }
     m->iteration = reportIteration;
-    m->kind = trafficKind;
+    m->kind = kind;
     m->sent = t.sent;
     m->received = t.received;
     m->missed = t.missed;

@@ -78,6 +78,12 @@ def message_classes():
             messages.load(HEADER, "lightgrid_traffic", [APP_DIR]))
 
 
+# lightgrid_traffic kinds from LIGHTGRID_ROOM_KIND on count the mote's traffic
+# with the room (RoomProtocol.h's ROOM_KIND_*), not the learner's.
+ROOM_KIND = 0x80
+ROOM_KINDS = ("beacon", "act", "outcome")
+
+
 def serial_reports(data, status_cls, traffic_cls):
     """Status and traffic records of one mote's serial stream; the corrupt
     frames counted (a simulated stream should have none)."""
@@ -153,9 +159,12 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         final = status[-1] if status else None
         for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
             energy[part] += float(s[key])
-        last_traffic = {}
+        last_traffic, room_traffic = {}, {}
         for t in traffic:
-            last_traffic[t["kind"]] = t
+            if t["kind"] >= ROOM_KIND:
+                room_traffic[ROOM_KINDS[t["kind"] - ROOM_KIND]] = t
+            else:
+                last_traffic[t["kind"]] = t
         for kind, t in last_traffic.items():
             k = kinds.setdefault(kind, dict({"kind": kind}, **{f: 0 for f in TRAFFIC_FIELDS}))
             for field in TRAFFIC_FIELDS:
@@ -176,6 +185,7 @@ def result_of(p, res, streams, status_cls, traffic_cls):
             "final_report": {k: final[k] for k in messages.fields(status_cls)} if final else None,
             "traffic": [dict((f, t[f]) for f in messages.fields(traffic_cls))
                         for _, t in sorted(last_traffic.items())],
+            "room_traffic": {name: {f: t[f] for f in TRAFFIC_FIELDS} for name, t in room_traffic.items()},
         })
     iterations = int(res["iterations"])
     tx = sum(m["radio"]["tx_packets"] for m in per_mote)

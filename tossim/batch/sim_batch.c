@@ -220,6 +220,8 @@ static void print_room(void)
   printf("overlit_fraction: %.6f\n", st.overlit_cells / cells);
   printf("lamp_energy: %lld\n", (long long)st.lamp_cost_sum);
   printf("missing_acts: %u\n", st.missing_acts);
+  printf("room_beacons: %u\n", st.beacons);
+  printf("idle_beacons: %u\n", st.idle_beacons);
   for (int k = 1; k <= motes; k++) {
     sim_room_mote_t m;
     sim_room_mote(k, &m);

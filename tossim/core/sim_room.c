@@ -7,7 +7,7 @@
 #define MS_TICKS(ms) ((sim_time_t)(ms) * (SIM_TICKS_PER_SEC / 1000))
 
 typedef struct {
-  sim_event_t *observed;
+  sim_event_t *started, *observed;
   uint8_t acted;
   uint8_t chosen, greedy, performed;
   uint8_t state;
@@ -42,10 +42,12 @@ static struct {
   uint8_t *optimal;            /* per joint index */
   member_t member[LG_MAX_MOTES];
   uint8_t acted;               /* members that acted in the open iteration */
+  int open;                    /* beaconed and not yet evaluated */
   int closed;                  /* the last iteration has been evaluated */
+  sim_time_t period;           /* the motes' iteration period (0: none has registered) */
   sim_room_stats_t stats;
   int64_t last_not_optimal;
-  sim_event_t deadline, stop;
+  sim_event_t beacon, deadline, stop;
   uint32_t window;
   window_t *windows;
   uint32_t *snapshot_at;
@@ -58,8 +60,36 @@ static void evaluate(void);
 static void deadline_passed(sim_event_t *e)
 {
   (void)e;
-  if (room.acted > 0)
+  if (!room.open)
+    return;
+  if (room.acted > 0) {
     evaluate();
+  } else {
+    room.open = 0;
+    room.stats.idle_beacons++;
+  }
+}
+
+/* An iteration begins for every member at once, as a room node's beacon
+ * does; a member that is off (not booted yet) misses it. */
+static void beacon(sim_event_t *e)
+{
+  (void)e;
+  if (room.closed)
+    return;
+  if (room.period == 0) {       /* no mote has booted yet */
+    sim_queue_insert_for(&room.beacon, 0, sim_time() + MS_TICKS(ROOM_START_MS));
+    return;
+  }
+  if (room.open)
+    deadline_passed(&room.deadline);
+  room.open = 1;
+  room.stats.beacons++;
+  for (int i = 0; i < room.motes; i++)
+    if (room.member[i].started)
+      sim_queue_insert_for(room.member[i].started, (uint16_t)(i + 1), sim_time());
+  sim_queue_insert_for(&room.deadline, 0, sim_time() + MS_TICKS(ROOM_ACT_WINDOW_MS));
+  sim_queue_insert_for(&room.beacon, 0, sim_time() + room.period);
 }
 
 static void stop_run(sim_event_t *e)
@@ -194,6 +224,9 @@ int sim_room_configure(const char *setting_path, const char *environment, double
   room.last_not_optimal = -1;
   sim_event_init(&room.deadline, SIM_EV_ROOM, deadline_passed);
   room.deadline.force = 1;
+  sim_event_init(&room.beacon, SIM_EV_ROOM, beacon);
+  room.beacon.force = 1;
+  sim_queue_insert_for(&room.beacon, 0, MS_TICKS(ROOM_START_MS));
   sim_event_init(&room.stop, SIM_EV_ROOM, stop_run);
   room.stop.force = 1;
   room.active = 1;
@@ -224,24 +257,35 @@ static member_t *current_member(void)
 
 int sim_room_member(void) { return current_member() != NULL; }
 
-void sim_room_register(sim_event_t *observed)
+void sim_room_register(sim_event_t *started, sim_event_t *observed, uint32_t period_ms)
 {
   member_t *m = current_member();
-  if (m)
-    m->observed = observed;
+  if (!m)
+    return;
+  /* Every member runs the same image, hence the same period. */
+  room.period = MS_TICKS(period_ms ? period_ms : 1);
+  m->started = started;
+  m->observed = observed;
+}
+
+void sim_room_beacon(uint32_t *iteration, uint8_t *state)
+{
+  member_t *m = current_member();
+  if (!m)
+    return;
+  *iteration = room.stats.iterations;
+  *state = m->state;
 }
 
 int sim_room_act(uint8_t level, uint8_t greedy)
 {
   member_t *m = current_member();
-  if (!m || room.closed || level >= LG_LEVELS || m->acted)
+  if (!m || !room.open || level >= LG_LEVELS || m->acted)
     return -1;
   m->acted = 1;
   m->chosen = level;
   m->greedy = greedy < LG_LEVELS ? greedy : 0;
-  if (room.acted++ == 0)
-    sim_queue_insert_for(&room.deadline, 0, sim_time() + MS_TICKS(SIM_ROOM_DEADLINE_MS));
-  if (room.acted == room.motes)
+  if (++room.acted == room.motes)
     evaluate();
   return 0;
 }
@@ -310,6 +354,7 @@ static void evaluate(void)
   uint8_t chosen[LG_MAX_MOTES] = { 0 }, performed[LG_MAX_MOTES] = { 0 }, greedy[LG_MAX_MOTES] = { 0 };
   lg_outcome_t out;
   sim_queue_cancel(&room.deadline);
+  room.open = 0;
   for (int i = 0; i < room.motes; i++) {
     member_t *m = &room.member[i];
     if (m->acted)
@@ -329,9 +374,10 @@ static void evaluate(void)
   snapshot(t, chosen, performed, greedy, &out);
   if (room.stats.iterations == room.limit) {
     room.closed = 1;
+    sim_queue_cancel(&room.beacon);
     sim_queue_insert_for(&room.stop, 0, sim_time() + MS_TICKS(SIM_ROOM_GRACE_MS));
   }
-  sim_time_t when = sim_time() + MS_TICKS(SIM_ROOM_SENSE_MS);
+  sim_time_t when = sim_time() + MS_TICKS(ROOM_SENSE_MS);
   for (int i = 0; i < room.motes; i++) {
     member_t *m = &room.member[i];
     m->state = out.state[i];

@@ -8,20 +8,23 @@
  * The same barrier plays a matrix game (a path ending in .game): every agent
  * gets the payoff of the joint action, and its state is always 0.
  *
- * An iteration is a barrier. Each mote sets its lamp (sim_room_act); when
- * every mote of the setting has acted, or SIM_ROOM_DEADLINE_MS after the first
- * one did, the room draws the performed levels from the environment (motes in
- * id order, so the draws do not depend on event timing), evaluates the room
- * and, SIM_ROOM_SENSE_MS later, gives each mote that acted its light class and
- * local reward. A mote that did not act keeps its lamp where it was. After the
- * configured number of iterations the observation says `last` and the run
- * stops SIM_ROOM_GRACE_MS later, time for the motes' final serial reports. */
+ * The room paces the motes as a room node does (room_timing.h): every
+ * iteration period (the period the motes registered with) it starts an
+ * iteration for every member that is on, with the mote's light class. Each
+ * mote then sets its lamp (sim_room_act); when every mote of the setting has
+ * acted, or ROOM_ACT_WINDOW_MS after the start, the room draws the performed
+ * levels from the environment (motes in id order, so the draws do not depend
+ * on event timing), evaluates the room and, ROOM_SENSE_MS later, gives each
+ * mote that acted its light class and local reward. A mote that did not act
+ * keeps its lamp where it was; a start that no mote answers is not an
+ * iteration (the next start has the same number). After the configured
+ * number of iterations the observation says `last` and the run stops
+ * SIM_ROOM_GRACE_MS later, time for the motes' final serial reports. */
 
 #include "lightgrid.h"
+#include "room_timing.h"
 #include "sim_core.h"
 
-#define SIM_ROOM_SENSE_MS 10
-#define SIM_ROOM_DEADLINE_MS 200
 #define SIM_ROOM_GRACE_MS 1000
 
 typedef struct {
@@ -34,6 +37,8 @@ typedef struct {
   int64_t converged_at;            /* greedy optimal from here to the end; -1: it is not at the end */
   uint32_t final_greedy;           /* joint index of the last iteration's greedy joint action */
   uint32_t missing_acts;           /* motes absent when a deadline closed an iteration */
+  uint32_t beacons;                /* iterations started, answered or not */
+  uint32_t idle_beacons;           /* starts that no mote answered */
 } sim_room_stats_t;
 
 typedef struct {
@@ -61,9 +66,13 @@ void sim_room_joint_string(const uint8_t *levels, char *buf);
 lg_env_kind_t sim_room_environment(void);
 double sim_room_rho(void);
 
-/* The current mote's side. register: its observation event (at Init). */
+/* The current mote's side. register (at Init): its events for an
+ * iteration's start and its observation, and its iteration period (every
+ * member runs the same image). beacon: the number of the iteration that has
+ * started and the mote's light class. */
 int sim_room_member(void);
-void sim_room_register(sim_event_t *observed);
+void sim_room_register(sim_event_t *started, sim_event_t *observed, uint32_t period_ms);
+void sim_room_beacon(uint32_t *iteration, uint8_t *state);
 /* 0 accepted; -1 not a room mote, or the experiment is over. */
 int sim_room_act(uint8_t level, uint8_t greedy);
 void sim_room_observation(uint32_t *iteration, uint8_t *state, int32_t *reward, uint8_t *last);

@@ -50,7 +50,8 @@ class _RoomStats(ctypes.Structure):
                 ("overlit_cells", ctypes.c_uint64), ("lamp_cost_sum", ctypes.c_int64),
                 ("greedy_optimal", ctypes.c_uint32), ("performed_optimal", ctypes.c_uint32),
                 ("converged_at", ctypes.c_int64), ("final_greedy", ctypes.c_uint32),
-                ("missing_acts", ctypes.c_uint32)]
+                ("missing_acts", ctypes.c_uint32), ("beacons", ctypes.c_uint32),
+                ("idle_beacons", ctypes.c_uint32)]
 
 
 class _RoomMote(ctypes.Structure):
