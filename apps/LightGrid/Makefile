@@ -1,76 +1,51 @@
 # The light-grid application, with the learner and the setting chosen at build
 # time:
-#   make sim DRL=il SETTING=2          build/il-setting2/sim/simapp
-#   make mica2 DRL=dvf SETTING=3       build/dvf-setting3/mica2/main.exe
+#   make sim DRL=il SETTING=2           build/il-setting2/sim/simapp
+#   make mica2 DRL=dvf SETTING=3        build/dvf-setting3-node/mica2/main.exe
+#   make mica2 DRL=dvf SETTING=3 install,1 mib510,/dev/ttyUSB0
 # DRL names a directory of lib/drl/ (il, ...); SETTING is a number (a file of
-# lib/lightgrid/settings/), the path of a setting file, or the path of a matrix
-# game (lib/games/*.game, for testing the learners). The setting's constants
-# are generated into the build directory by lightgrid-gen (game-gen for a game).
+# lib/lightgrid/settings/), the path of a setting file, or (simulator only)
+# the path of a matrix game (lib/games/*.game). The setting's constants are
+# generated into the build directory by lightgrid-gen (game-gen for a game).
+#
+# The room: in the simulator, its built-in room (ROOM=builtin, the default)
+# or a room node over the simulated radio on node 0 (ROOM=node: the
+# apps/RoomNode code, with ENVIRONMENT, RHO, SEED and ITERATIONS as there). On
+# the Mica2 the room is always a room node (apps/RoomNode, built with the
+# same DRL and SETTING).
 COMPONENT=LightGridAppC
+LIGHTGRID_ROLE := mote
 
-LIGHTGRID_ROOT := $(abspath ../..)
-DRL ?= il
-SETTING ?= 2
-DRL_DIR := $(LIGHTGRID_ROOT)/lib/drl/$(DRL)
-ifeq ($(wildcard $(DRL_DIR)/LearnerC.nc),)
-$(error DRL=$(DRL) is not a learner: known are $(notdir $(patsubst %/LearnerC.nc,%,$(wildcard $(LIGHTGRID_ROOT)/lib/drl/*/LearnerC.nc))))
-endif
-ifneq ($(shell echo '$(SETTING)' | grep -Ex '[0-9]+'),)
-SETTING_FILE := $(LIGHTGRID_ROOT)/lib/lightgrid/settings/setting$(SETTING).conf
-else
-SETTING_FILE := $(abspath $(SETTING))
-endif
-ifeq ($(wildcard $(SETTING_FILE)),)
-$(error SETTING=$(SETTING): there is no setting file $(SETTING_FILE))
-endif
-
-# A build directory per learner, setting and extra flags (DEFINES, e.g.
-# DEFINES="-DDRL_GAMMA16=0"), so that builds of different cases live side by side.
-DEFINES ?=
-BUILD_TAG := $(if $(strip $(DEFINES)),-$(shell echo '$(strip $(DEFINES))' | md5sum | cut -c1-8))
-# The Mica2 image needs the CC1000 radio stack and the room node's client
-# (RoomC), neither written yet; the simulator runs every learner meanwhile.
 ifneq ($(filter mica2,$(MAKECMDGOALS)),)
-$(error LightGrid does not build for the Mica2 yet: its CC1000 radio stack and the room-node client (RoomC) are still to come; build it for the simulator with 'make sim DRL=$(DRL)')
+ifneq ($(filter-out node,$(ROOM)),)
+$(error ROOM=$(ROOM): on the Mica2 the room is a room node (apps/RoomNode); ROOM=builtin is the simulator's)
+endif
+ROOM := node
+endif
+ROOM ?= builtin
+ifeq ($(filter builtin node,$(ROOM)),)
+$(error ROOM=$(ROOM) is not one of builtin (the simulator's room), node (a room node over the radio))
 endif
 
-BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(BUILD_TAG)
-GEN_DIR := $(BUILDDIR)/gen
-ifeq ($(suffix $(SETTING_FILE)),.game)
-LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/games/build/game-gen
-GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/games
-else
-LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/lightgrid/build/lightgrid-gen
-GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/lightgrid
+# The centralized learner's joint table cannot fit a mote: say how big it is.
+ifeq ($(DRL)$(filter mica2,$(MAKECMDGOALS)),centralmica2)
+include LightGrid.mk
+CENTRAL_BYTES := $(shell awk "BEGIN { printf \"%d\", 3 * 3 ^ (2 * $(SETTING_MOTES)) }")
+$(error DRL=central does not fit a Mica2: its joint Q-table and visit counts take (3^n)^2 x 3 = $(CENTRAL_BYTES) bytes for the $(SETTING_MOTES) motes of $(notdir $(SETTING_FILE)), and the ATmega128 has 4096 bytes of RAM; it runs in the simulator (make sim DRL=central))
 endif
+
+ifeq ($(ROOM),node)
+# The simulator's image holds the room node's code too, with its experiment.
+LIGHTGRID_BUILD_TAG = -node$(if $(filter mica2,$(MAKECMDGOALS)),,-$(ROOM_TAG))
+override CFLAGS += -DLIGHTGRID_RADIO_ROOM -I$(LIGHTGRID_ROOT)/apps/RoomNode
+ifeq ($(filter mica2,$(MAKECMDGOALS)),)
+# Node 0 of the simulation runs the room node's code, in the same image.
+override CFLAGS += -DLIGHTGRID_WITH_ROOM_NODE $(ROOM_DEFINES)
+endif
+endif
+
 # Six motes are all a light grid needs (node 0 is the room's); a small
 # simulator build keeps each mote's variables close together.
 SIM_MAX_MOTES ?= 16
-VE_GEN := $(LIGHTGRID_ROOT)/lib/drl/ve/build/ve-gen
-PREBUILD := $(GEN_DIR)/LightGridSetting.h $(GEN_DIR)/VePlan.h
-# Room for the serial reports (lightgrid_traffic is 37 bytes) and the learners' messages
-# (a VE table over three motes is 57).
-override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=64 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
-  -I$(LIGHTGRID_ROOT)/lib/drl/ve -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(GEN_DIR)
 
-include ../../support/make/Makerules
-
-.PHONY: $(LIGHTGRID_GEN)
-$(LIGHTGRID_GEN):
-	@$(MAKE) -s -C $(GEN_MAKE_DIR)
-
-# Replaced only when its text changes, so an unchanged setting rebuilds nothing.
-$(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)
-	@mkdir -p $(GEN_DIR)
-	@$(LIGHTGRID_GEN) $(SETTING_FILE) -o $@.tmp
-	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
-
-.PHONY: $(VE_GEN)
-$(VE_GEN):
-	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/lib/drl/ve
-
-# The variable-elimination plan of the setting's coordination graph (for CQL).
-$(GEN_DIR)/VePlan.h: $(GEN_DIR)/LightGridSetting.h $(VE_GEN)
-	@masks=$$(sed -n 's/^#define LG_SETTING_NEIGHBOURS {\(.*\)}/\1/p' $< | tr -d ,); \
-	  $(VE_GEN) DRL_VE $$masks -o $@.tmp
-	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
+include LightGrid.mk

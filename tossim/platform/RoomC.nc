@@ -1,10 +1,17 @@
-/* The room in the simulator: the environment model of tossim/core/sim_room.c,
- * configured by the batch runner or the Python API before the motes boot. */
+/* The room in the simulator: the built-in environment model of
+ * tossim/core/sim_room.c, configured by the batch runner or the Python API
+ * before the motes boot; or, built with LIGHTGRID_RADIO_ROOM (make sim
+ * ROOM=node), a room node over the simulated radio, as on the Mica2. */
 configuration RoomC {
   provides interface Room;
+  provides interface TrafficLog as RoomLog;
 }
 implementation {
-  components SimRoomP, MainC;
-  Room = SimRoomP;
-  MainC.SoftwareInit -> SimRoomP;
+#ifdef LIGHTGRID_RADIO_ROOM
+  components RadioRoomC as Impl;
+#else
+  components SimRoomP as Impl;
+#endif
+  Room = Impl;
+  RoomLog = Impl;
 }

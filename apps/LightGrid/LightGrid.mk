@@ -1,0 +1,121 @@
+# What apps/LightGrid and apps/RoomNode share: the learner (DRL=...), the
+# setting (SETTING=...), the room node's experiment (ENVIRONMENT, RHO, SEED,
+# ITERATIONS), extra flags (DEFINES), the generated setting constants, and
+# the checks that run before anything is built. The including Makefile sets
+# COMPONENT and LIGHTGRID_BUILD_TAG (what else names its build directory)
+# and LIGHTGRID_ROLE (mote or room) first; this file includes Makerules.
+
+LIGHTGRID_ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/../..)
+LIGHTGRID_APP := $(LIGHTGRID_ROOT)/apps/LightGrid
+DRL ?= il
+SETTING ?= 2
+DRL_DIR := $(LIGHTGRID_ROOT)/lib/drl/$(DRL)
+ifeq ($(wildcard $(DRL_DIR)/LearnerC.nc),)
+$(error DRL=$(DRL) is not a learner: known are $(notdir $(patsubst %/LearnerC.nc,%,$(wildcard $(LIGHTGRID_ROOT)/lib/drl/*/LearnerC.nc))))
+endif
+ifneq ($(shell echo '$(SETTING)' | grep -Ex '[0-9]+'),)
+SETTING_FILE := $(LIGHTGRID_ROOT)/lib/lightgrid/settings/setting$(SETTING).conf
+else
+SETTING_FILE := $(abspath $(SETTING))
+endif
+ifeq ($(wildcard $(SETTING_FILE)),)
+$(error SETTING=$(SETTING): there is no setting file $(SETTING_FILE) (the settings are $(patsubst setting%.conf,%,$(notdir $(wildcard $(LIGHTGRID_ROOT)/lib/lightgrid/settings/setting*.conf))), or give a file's path))
+endif
+IS_GAME := $(filter .game,$(suffix $(SETTING_FILE)))
+SETTING_MOTES := $(shell sed -n 's/^[[:space:]]*\(motes\|agents\)[[:space:]]*=[[:space:]]*\([0-9]*\).*/\2/p' $(SETTING_FILE) | head -1)
+
+# --- the room node's experiment -------------------------------------------------
+ENVIRONMENT ?= deterministic
+RHO ?= 0.2
+SEED ?= 1
+ITERATIONS ?= 60000
+ROOM_ENV_deterministic := LG_DETERMINISTIC
+ROOM_ENV_partial := LG_PARTIAL
+ROOM_ENV_full := LG_FULL
+ifeq ($(ROOM_ENV_$(ENVIRONMENT)),)
+$(error ENVIRONMENT=$(ENVIRONMENT) is not one of deterministic, partial, full)
+endif
+RHO16 := $(shell echo '$(RHO)' | awk '/^(0|1|0?\.[0-9]+|1\.0*)$$/ { printf "%d", $$1 * 65536 + 0.5 }')
+ifeq ($(RHO16),)
+$(error RHO=$(RHO) is not a probability (a number from 0 to 1, e.g. 0.2))
+endif
+ifeq ($(shell echo '$(SEED)' | grep -Ex '[0-9]{1,19}'),)
+$(error SEED=$(SEED) is not a seed (a whole number, at most 19 digits))
+endif
+ifeq ($(shell echo '$(ITERATIONS)' | grep -Ex '[1-9][0-9]{0,8}'),)
+$(error ITERATIONS=$(ITERATIONS) is not an iteration count (a whole number from 1 to 999999999))
+endif
+ROOM_DEFINES := -DROOM_ENVIRONMENT=$(ROOM_ENV_$(ENVIRONMENT)) -DROOM_RHO16=$(RHO16)UL \
+  -DROOM_SEED=$(SEED)ULL -DROOM_ITERATIONS=$(ITERATIONS)UL
+ROOM_TAG := $(ENVIRONMENT)$(if $(filter-out deterministic,$(ENVIRONMENT)),-rho$(RHO))-seed$(SEED)-$(ITERATIONS)
+
+# --- build directory, generated files, flags -------------------------------------
+# A build directory per learner, setting and extra flags (DEFINES, e.g.
+# DEFINES="-DDRL_GAMMA16=0"), so that builds of different cases live side by side.
+DEFINES ?=
+DEFINES_TAG := $(if $(strip $(DEFINES)),-$(shell echo '$(strip $(DEFINES))' | md5sum | cut -c1-8))
+BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(LIGHTGRID_BUILD_TAG)$(DEFINES_TAG)
+GEN_DIR := $(BUILDDIR)/gen
+ifneq ($(IS_GAME),)
+LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/games/build/game-gen
+GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/games
+else
+LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/lightgrid/build/lightgrid-gen
+GEN_MAKE_DIR := $(LIGHTGRID_ROOT)/lib/lightgrid
+endif
+VE_GEN := $(LIGHTGRID_ROOT)/lib/drl/ve/build/ve-gen
+PREBUILD := $(GEN_DIR)/LightGridSetting.h $(GEN_DIR)/VePlan.h
+# Room for the serial reports (lightgrid_traffic is 37 bytes), the learners' messages
+# (a VE table over three motes is 57) and the room's outcome (6 + 5 per mote).
+override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=64 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
+  -I$(LIGHTGRID_ROOT)/lib/drl/ve -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(LIGHTGRID_APP) -I$(GEN_DIR)
+
+# --- the Mica2 --------------------------------------------------------------------
+# The learner's tables and messages, and the image's own, in 3 KB of static RAM:
+# the ATmega128's last kilobyte is the stack's.
+MICA2_RAM_LIMIT := 3072
+MICA2_RAM_REASON := 1024 of the ATmega128 4096 bytes stay for the stack
+ifneq ($(filter mica2,$(MAKECMDGOALS)),)
+ifneq ($(IS_GAME),)
+$(error SETTING=$(SETTING) is a matrix game: games are played by the simulator's built-in room only (make sim))
+endif
+endif
+# The room node evaluates the room itself: the model's C files go into its
+# image (the simulator links them into its core).
+ifeq ($(LIGHTGRID_ROLE),room)
+MICA2_C_SOURCES := $(LIGHTGRID_ROOT)/lib/lightgrid/lg_room.c $(LIGHTGRID_ROOT)/lib/lightgrid/lg_env.c
+endif
+
+include $(LIGHTGRID_ROOT)/support/make/Makerules
+
+# --- installing: the node id must fit the image's role ---------------------------
+ifneq ($(MICA2_ID),)
+LIGHTGRID_NODE := $(shell printf '%d' '$(MICA2_ID)' 2>/dev/null)
+ifeq ($(LIGHTGRID_ROLE),room)
+ifneq ($(LIGHTGRID_NODE),0)
+$(error the room node is node 0 (the motes of the setting are 1..$(SETTING_MOTES)): make mica2 install,0 mib510,PORT, not $(MICA2_INSTALL_WORDS))
+endif
+else ifeq ($(shell test '$(LIGHTGRID_NODE)' -ge 1 -a '$(LIGHTGRID_NODE)' -le '$(SETTING_MOTES)' 2>/dev/null && echo ok),)
+$(error node $(MICA2_ID) is not a mote of $(notdir $(SETTING_FILE)): its motes are nodes 1..$(SETTING_MOTES), and node 0 is the room node (apps/RoomNode))
+endif
+endif
+
+.PHONY: $(LIGHTGRID_GEN)
+$(LIGHTGRID_GEN):
+	@$(MAKE) -s -C $(GEN_MAKE_DIR)
+
+# Replaced only when its text changes, so an unchanged setting rebuilds nothing.
+$(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)
+	@mkdir -p $(GEN_DIR)
+	@$(LIGHTGRID_GEN) $(SETTING_FILE) -o $@.tmp
+	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
+
+.PHONY: $(VE_GEN)
+$(VE_GEN):
+	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/lib/drl/ve
+
+# The variable-elimination plan of the setting's coordination graph (for CQL).
+$(GEN_DIR)/VePlan.h: $(GEN_DIR)/LightGridSetting.h $(VE_GEN)
+	@masks=$$(sed -n 's/^#define LG_SETTING_NEIGHBOURS {\(.*\)}/\1/p' $< | tr -d ,); \
+	  $(VE_GEN) DRL_VE $$masks -o $@.tmp
+	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@

@@ -1,0 +1,202 @@
+#include "RoomProtocol.h"
+
+module RadioRoomP @safe() {
+  provides interface Room;
+  provides interface TrafficLog as RoomLog;
+  uses {
+    interface AMSend as ActSend;
+    interface PacketAcknowledgements as Acks;
+    interface Receive as Beacon;
+    interface Receive as Outcome;
+    interface AMPacket;
+    interface Timer<TMilli> as AnswerTimer;
+    interface Timer<TMilli> as SlotTimer;
+  }
+}
+implementation {
+  enum { SELF_BIT = 1 };
+
+  bool joined;
+  bool started;               /* an iteration has started for this mote */
+  uint32_t iteration;         /* the one started last */
+  bool open;                  /* started, not acted in yet */
+  bool acted, answered;       /* acted in it; its outcome has come */
+  bool evaluated;             /* the room has evaluated it (with or without us) */
+  bool finished;              /* the experiment's last outcome has come */
+  uint8_t level, greedy;
+  uint8_t actTries, askTries;
+  bool inSlot;                /* this mote's act slot has begun */
+  bool sending;               /* an act frame is with the radio */
+  bool resend;                /* send again (marked `again`) when it is back */
+  message_t actMsg;
+  drl_traffic_t counts[ROOM_KINDS];
+
+  uint8_t self() { return (uint8_t)(TOS_NODE_ID - 1); }
+  bool selfIn(uint8_t mask) {
+    return TOS_NODE_ID >= 1 && TOS_NODE_ID <= ROOM_MOTES && (mask & (1 << self()));
+  }
+
+  command error_t Room.join(uint32_t periodMs) {
+    if (TOS_NODE_ID < 1 || TOS_NODE_ID > ROOM_MOTES)
+      return FAIL;
+    joined = TRUE;
+    return SUCCESS;
+  }
+
+  void sendAct(bool again) {
+    room_act_t* m;
+    if (sending) {
+      resend = TRUE;
+      return;
+    }
+    m = call ActSend.getPayload(&actMsg, sizeof(room_act_t));
+    if (m == NULL)
+      return;
+    m->iteration = iteration;
+    m->tag = LG_SETTING_TAG;
+    m->level = level;
+    m->greedy = greedy;
+    m->again = again;
+    call Acks.requestAck(&actMsg);
+    if (call ActSend.send(ROOM_NODE, &actMsg, sizeof(room_act_t)) == SUCCESS) {
+      sending = TRUE;
+      counts[ROOM_KIND_ACT].sent++;
+      counts[ROOM_KIND_ACT].bytesSent += sizeof(room_act_t);
+    } else {
+      /* The radio is off or its queue full: the answer timer asks again. */
+      call AnswerTimer.startOneShot(ROOM_ANSWER_SLACK_MS);
+    }
+  }
+
+  /* The room's evaluation is at most ROOM_ACT_WINDOW_MS after the beacon. */
+  void awaitAnswer() {
+    call AnswerTimer.startOneShot(ROOM_ACT_WINDOW_MS + ROOM_ANSWER_SLACK_MS);
+  }
+
+  event void ActSend.sendDone(message_t* msg, error_t err) {
+    sending = FALSE;
+    if (!acted || answered || evaluated)
+      return;
+    if (resend) {
+      resend = FALSE;
+      sendAct(TRUE);
+    } else if (err == SUCCESS && call Acks.wasAcked(msg)) {
+      awaitAnswer();
+    } else if (++actTries < ROOM_ACT_TRIES) {
+      sendAct(askTries > 0);
+    } else {
+      counts[ROOM_KIND_ACT].missed++;
+      awaitAnswer();           /* the room may have it: only the ack was lost */
+    }
+  }
+
+  event void AnswerTimer.fired() {
+    if (!acted || answered || evaluated || askTries >= ROOM_ASK_TRIES)
+      return;
+    askTries++;
+    actTries = 0;
+    sendAct(TRUE);
+  }
+
+  void start(uint32_t t, uint8_t state) {
+    if (acted && !answered)
+      counts[ROOM_KIND_OUTCOME].missed++;
+    call AnswerTimer.stop();
+    started = TRUE;
+    iteration = t;
+    open = TRUE;
+    acted = answered = evaluated = FALSE;
+    resend = FALSE;
+    inSlot = FALSE;
+    call SlotTimer.startOneShot((uint32_t)self() * ROOM_ACT_SLOT_MS);
+    signal Room.started(t, state);
+  }
+
+  event message_t* Beacon.receive(message_t* msg, void* payload, uint8_t len) {
+    room_beacon_t* b = payload;
+    if (!joined || finished || len != sizeof(room_beacon_t)
+        || call AMPacket.source(msg) != ROOM_NODE)
+      return msg;
+    if (b->tag != LG_SETTING_TAG) {
+      signal Room.foreign(b->tag);
+      return msg;
+    }
+    counts[ROOM_KIND_BEACON].received++;
+    counts[ROOM_KIND_BEACON].bytesReceived += len;
+    if (b->flags & ROOM_RETRY) {
+      /* A repeat for the motes the room has not heard from. */
+      if (!selfIn(b->waiting)) {
+        counts[ROOM_KIND_BEACON].duplicate++;
+      } else if (started && b->iteration == iteration) {
+        if (acted && !sending) {
+          actTries = 0;
+          sendAct(FALSE);      /* our act was lost: the beacon is the room asking again */
+        } else {
+          counts[ROOM_KIND_BEACON].duplicate++;
+        }
+      } else {
+        start(b->iteration, b->state[self()]);
+      }
+      return msg;
+    }
+    /* A first beacon: a new iteration, or the same number again when nobody
+     * answered the last one. */
+    start(b->iteration, b->state[self()]);
+    return msg;
+  }
+
+  event message_t* Outcome.receive(message_t* msg, void* payload, uint8_t len) {
+    room_outcome_t* o = payload;
+    if (!joined || len != sizeof(room_outcome_t) || call AMPacket.source(msg) != ROOM_NODE
+        || o->tag != LG_SETTING_TAG)
+      return msg;
+    counts[ROOM_KIND_OUTCOME].received++;
+    counts[ROOM_KIND_OUTCOME].bytesReceived += len;
+    if (!started || o->iteration != iteration) {
+      counts[ROOM_KIND_OUTCOME].late++;
+      return msg;
+    }
+    if (answered) {
+      counts[ROOM_KIND_OUTCOME].duplicate++;
+      return msg;
+    }
+    evaluated = TRUE;
+    open = FALSE;
+    call AnswerTimer.stop();
+    if (acted && selfIn(o->acted)) {
+      answered = TRUE;
+      if (o->flags & ROOM_LAST)
+        finished = TRUE;
+      signal Room.observed(iteration, o->state[self()], o->reward[self()], (o->flags & ROOM_LAST) != 0);
+    }
+    return msg;
+  }
+
+  event void SlotTimer.fired() {
+    inSlot = TRUE;
+    if (acted && !sending && !evaluated)
+      sendAct(FALSE);
+  }
+
+  command error_t Room.act(uint8_t chosen, uint8_t greedyAction) {
+    if (!open)
+      return FAIL;
+    open = FALSE;
+    acted = TRUE;
+    level = chosen;
+    greedy = greedyAction;
+    actTries = askTries = 0;
+    if (inSlot)
+      sendAct(FALSE);
+    return SUCCESS;
+  }
+
+  command void RoomLog.read(uint8_t kind, drl_traffic_t* out) {
+    if (kind < ROOM_KINDS)
+      *out = counts[kind];
+    else
+      memset(out, 0, sizeof *out);
+  }
+
+  default event void Room.foreign(uint16_t tag) { }
+}
