@@ -7,6 +7,13 @@ serial_reports() decodes each mote's UART0 capture through the nx_structs of
 the application's headers when the image is an application's build
 (apps/<App>/build/mica2/main.exe); summary_lines() is what `lightgrid chip`
 prints; bench() measures simulated seconds per wall second.
+
+Profiles: profile_map() gives every flash word of an image a class of code
+from its DWARF line table (which source file the word's code came from);
+run(profile=...) has the harness count each profiled mote's CPU cycles by
+class, in total and per window of time; iterations() cuts those windows
+into the iterations of a periodic application and gives each class's
+cycles per iteration, median and max.
 """
 
 import glob
@@ -14,8 +21,10 @@ import json
 import os
 import re
 import statistics
+import struct
 import subprocess
 import tempfile
+import zlib
 
 from . import dump, messages, paths
 
@@ -23,6 +32,7 @@ HARNESS_DIR = os.path.join(paths.ROOT, "platforms", "mica2", "simavr")
 HARNESS = os.path.join(HARNESS_DIR, "build", "mica2-net")
 TEST_FIRMWARE_DIR = os.path.join(paths.ROOT, "tests", "c", "avr")
 CPU_HZ = 7372800
+CYCLES_PER_BINARY_MS = CPU_HZ // 1024       # a TMilli tick, the firmware's millisecond
 CPU_MODES = ("active", "idle", "adc_noise_reduction", "power_down", "power_save", "standby",
              "extended_standby")
 RADIO_MODES = ("power_down", "crystal", "bias", "rx", "tx")
@@ -57,16 +67,42 @@ def build_test_firmware():
 
 
 def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_trace=None,
-        boot_spread=None, timing=False):
+        boot_spread=None, timing=False, profile=None, profile_dir=None, profile_every=None):
     """Runs mica2-net with motes ["ID[-ID]=IMAGE", ...] (each booting at a
     random time within boot_spread seconds; all at cycle 0 by default);
     returns its report (a dict, with "per_mote" a list), "exit_status" (1
     when a mote crashed), "errors" (its stderr lines) and, with timing,
     "wall_seconds" as the harness measured it. Input errors raise ChipError
-    with the harness's one-line message."""
+    with the harness's one-line message.
+
+    profile, {id: classes or map file}, profiles those motes (classes as
+    profile_map() takes them, DEFAULT_CLASSES for instance; the map is made
+    from the mote's image): each of them gets "profile", see
+    read_profile(), with windows of profile_every binary ms (TMilli's
+    1/1024 s; default 10), whose CSV files stay in profile_dir when
+    given."""
+    if profile:
+        with tempfile.TemporaryDirectory() as tmp:
+            cmd = _profile_args(motes, profile, tmp)
+            where = profile_dir or os.path.join(tmp, "windows")
+            cmd += ["--profile-dir", where]
+            if profile_every is not None:
+                cmd += ["--profile-every", str(profile_every)]
+            report = _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread,
+                          timing, cmd)
+            for m in report["per_mote"]:
+                if "profile_classes" in m:
+                    m["profile"] = read_profile(os.path.join(where, "mote-%d.csv" % m["id"]), m,
+                                                profile_every or 10)
+            return report
+    return _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing, [])
+
+
+def _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing, extra):
     cmd = [build()]
     for spec in motes:
         cmd += ["--mote", spec]
+    cmd += extra
     cmd += ["--seconds", repr(float(seconds)), "--seed", str(seed), "--json"]
     if topology:
         cmd += ["--topology", topology]
@@ -94,6 +130,477 @@ def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_t
         if line.startswith("wall_seconds: "):
             report["wall_seconds"] = float(line.split(": ", 1)[1])
     return report
+
+
+# --- profiles: cycles by class of code -----------------------------------------------
+
+# What the light-grid figures are made of (first match wins). The inlined
+# helpers every component uses -- atomic sections (hardware.h), network
+# types (nesc_nx.h), the CRC (crc.h), nesC's interface wrappers and task
+# dispatch (tos/interfaces), avr-libc's inline functions and the busy wait
+# (the radio's settling times) -- inherit: they count for the code that ran
+# them, so that the learner's message building is the learner's.
+DEFAULT_CLASSES = (
+    ("inherit", ["platforms/mica2/hardware.h", ".toolchain/**/nesc_nx.h", "tos/types/crc.h",
+                 "tos/interfaces/**", "**/avr/include/**", "platforms/mica2/BusyWaitMicroC.nc"]),
+    ("learner", ["lib/drl/**"]),
+    ("radio", ["platforms/mica2/chips/cc1000/**", "tos/system/AM*.nc"]),
+    ("app", ["apps/**"]),
+    ("os", ["**"]),
+)
+PROFILE_MAGIC = "mica2-net profile map 1"
+ATMEGA128_VECTORS = 35
+_CLASS_NAME = re.compile(r"[a-z][a-z0-9_]{0,38}\Z")
+
+
+def _elf_sections(data, elf):
+    """{name: (address, bytes)} of an ELF32 little-endian file."""
+    if data[:4] != b"\x7fELF" or data[4] != 1 or data[5] != 1:
+        raise ChipError("%s is not a 32-bit little-endian ELF file" % elf)
+    shoff, = struct.unpack_from("<I", data, 32)
+    shentsize, shnum, shstrndx = struct.unpack_from("<HHH", data, 46)
+    headers = [struct.unpack_from("<IIIIIIIIII", data, shoff + i * shentsize) for i in range(shnum)]
+    names = headers[shstrndx]
+    out = {}
+    for h in headers:
+        start = names[4] + h[0]
+        name = data[start:data.index(b"\0", start)].decode("ascii", "replace")
+        body = b"" if h[1] == 8 else data[h[4]:h[4] + h[5]]     # SHT_NOBITS: nothing in the file
+        out[name] = (h[3], body)
+    return out
+
+
+def _uleb(b, i):
+    v = shift = 0
+    while True:
+        x = b[i]
+        i += 1
+        v |= (x & 0x7F) << shift
+        shift += 7
+        if x < 0x80:
+            return v, i
+
+
+def _sleb(b, i):
+    v = shift = 0
+    while True:
+        x = b[i]
+        i += 1
+        v |= (x & 0x7F) << shift
+        shift += 7
+        if x < 0x80:
+            if x & 0x40:
+                v -= 1 << shift
+            return v, i
+
+
+def _cstr(b, i):
+    j = b.index(b"\0", i)
+    return b[i:j].decode("utf-8", "replace"), j + 1
+
+
+# DWARF 2-4 attribute forms: their size in bytes, or how to skip them
+_FORM_SIZE = {0x05: 2, 0x06: 4, 0x07: 8, 0x0b: 1, 0x0c: 1, 0x0e: 4, 0x11: 1, 0x12: 2, 0x13: 4, 0x14: 8,
+              0x17: 4, 0x19: 0, 0x20: 8}
+
+
+def _comp_dirs(sections):
+    """{.debug_line offset: compilation directory} from each compilation
+    unit's first DIE in .debug_info (the directory of the line table's
+    relative file names: nesC names the application's own files so)."""
+    info = sections.get(".debug_info", (0, b""))[1]
+    abbrev = sections.get(".debug_abbrev", (0, b""))[1]
+    strs = sections.get(".debug_str", (0, b""))[1]
+    out = {}
+    i = 0
+    while i + 11 <= len(info):
+        length, version, abbrev_off, addr_size = struct.unpack_from("<IHIB", info, i)
+        if length == 0xFFFFFFFF or not 2 <= version <= 4:
+            break
+        code, j = _uleb(info, i + 11)
+        # the abbreviation
+        a = abbrev_off
+        specs = None
+        while a < len(abbrev):
+            c, a = _uleb(abbrev, a)
+            if c == 0:
+                break
+            _, a = _uleb(abbrev, a)                 # tag
+            a += 1                                  # children
+            attrs = []
+            while True:
+                at, a = _uleb(abbrev, a)
+                form, a = _uleb(abbrev, a)
+                if at == 0 and form == 0:
+                    break
+                attrs.append((at, form))
+            if c == code:
+                specs = attrs
+                break
+        stmt = comp_dir = None
+        for at, form in specs or ():
+            while form == 0x16:                     # indirect
+                form, j = _uleb(info, j)
+            if form == 0x08:
+                value, j = _cstr(info, j)
+            elif form == 0x0e:
+                off, = struct.unpack_from("<I", info, j)
+                value = _cstr(strs, off)[0] if off < len(strs) else None
+                j += 4
+            elif form in (0x06, 0x17):
+                value, = struct.unpack_from("<I", info, j)
+                j += 4
+            elif form in _FORM_SIZE:
+                value = None
+                j += _FORM_SIZE[form]
+            elif form == 0x01 or (form == 0x10 and version == 2):
+                value = None
+                j += addr_size
+            elif form == 0x10:
+                value = None
+                j += 4
+            elif form in (0x0d, 0x0f, 0x15):
+                value, j = _uleb(info, j)
+            elif form in (0x09, 0x18):
+                n, j = _uleb(info, j)
+                value = None
+                j += n
+            elif form in (0x03, 0x04, 0x0a):
+                size = {0x03: 2, 0x04: 4, 0x0a: 1}[form]
+                n = int.from_bytes(info[j:j + size], "little")
+                value = None
+                j += size + n
+            else:
+                break                               # unknown form: give up on this unit
+            if at == 0x10:
+                stmt = value
+            elif at == 0x1b:
+                comp_dir = value
+        if stmt is not None and comp_dir:
+            out[stmt] = comp_dir
+        i += 4 + length
+    return out
+
+
+def line_ranges(elf):
+    """[(start, end, path, line)] byte address ranges of an AVR image's code
+    from its DWARF line table (versions 2-4), relative paths joined to
+    their compilation directory."""
+    with open(elf, "rb") as f:
+        data = f.read()
+    sections = _elf_sections(data, elf)
+    if ".debug_line" not in sections:
+        raise ChipError("%s has no DWARF line table (.debug_line): build it with -gdwarf-2" % elf)
+    b = sections[".debug_line"][1]
+    comp_dirs = _comp_dirs(sections)
+    out = []
+    i = 0
+    while i + 4 <= len(b):
+        length, = struct.unpack_from("<I", b, i)
+        if length == 0xFFFFFFFF:
+            raise ChipError("%s: 64-bit DWARF line tables are not read" % elf)
+        unit_end = i + 4 + length
+        version, header_length = struct.unpack_from("<HI", b, i + 4)
+        if not 2 <= version <= 4:
+            raise ChipError("%s: DWARF line table version %d (2 to 4 are read)" % (elf, version))
+        j = i + 10
+        program = j + header_length
+        min_inst = b[j]
+        j += 1
+        if version >= 4:
+            j += 1                                  # maximum_operations_per_instruction
+        line_base, line_range, opcode_base = struct.unpack_from("<bBB", b, j + 1)   # after default_is_stmt
+        lengths = b[j + 4:j + 4 + opcode_base - 1]
+        j += 4 + opcode_base - 1
+        dirs = [comp_dirs.get(i, "")]
+        while b[j]:
+            d, j = _cstr(b, j)
+            dirs.append(d)
+        j += 1
+        files = [None]
+
+        def add_file(j):
+            name, j = _cstr(b, j)
+            d, j = _uleb(b, j)
+            _, j = _uleb(b, j)
+            _, j = _uleb(b, j)
+            files.append(os.path.join(dirs[0], dirs[d] if d < len(dirs) else "", name))
+            return j
+        while b[j]:
+            j = add_file(j)
+        j = program
+        rows = []                                   # (address, file, line) of one sequence
+
+        def reset():
+            return 0, 1, 1
+        address, file, line = reset()
+        while j < unit_end:
+            op = b[j]
+            j += 1
+            if op >= opcode_base:
+                adj = op - opcode_base
+                address += (adj // line_range) * min_inst
+                line += line_base + adj % line_range
+                rows.append((address, file, line))
+            elif op == 0:
+                n, j = _uleb(b, j)
+                sub = b[j]
+                if sub == 1:                        # end_sequence
+                    rows.append((address, None, 0))
+                    for (a0, f0, l0), (a1, _, _) in zip(rows, rows[1:]):
+                        if a1 > a0 and l0 and f0 is not None and 0 < f0 < len(files):
+                            out.append((a0, a1, files[f0], l0))
+                    rows = []
+                    address, file, line = reset()
+                elif sub == 2:
+                    address = int.from_bytes(b[j + 1:j + n], "little")
+                elif sub == 3:
+                    add_file(j + 1)
+                j += n
+            elif op == 1:
+                rows.append((address, file, line))
+            elif op == 2:
+                v, j = _uleb(b, j)
+                address += v * min_inst
+            elif op == 3:
+                v, j = _sleb(b, j)
+                line += v
+            elif op == 4:
+                file, j = _uleb(b, j)
+            elif op == 8:
+                address += ((255 - opcode_base) // line_range) * min_inst
+            elif op == 9:
+                address += struct.unpack_from("<H", b, j)[0]
+                j += 2
+            else:                                   # 5, 6, 7, 10, 11, 12 and unknown ones
+                for _ in range(lengths[op - 1]):
+                    _, j = _uleb(b, j)
+        i = unit_end
+    return out
+
+
+def _glob_regex(pattern):
+    """A path glob: ** any number of directories, * and ? within one."""
+    out, k = [], 0
+    while k < len(pattern):
+        if pattern.startswith("**/", k):
+            out.append("(?:.*/)?")
+            k += 3
+        elif pattern.startswith("**", k):
+            out.append(".*")
+            k += 2
+        elif pattern[k] == "*":
+            out.append("[^/]*")
+            k += 1
+        elif pattern[k] == "?":
+            out.append("[^/]")
+            k += 1
+        else:
+            out.append(re.escape(pattern[k]))
+            k += 1
+    return re.compile("".join(out) + r"\Z")
+
+
+def _class_rules(classes):
+    """(names, [(class index, regexes)]) of ordered (name, globs) rules;
+    the name "inherit" is class 0."""
+    names, rules = [], []
+    for rule in classes:
+        try:
+            name, globs = rule
+        except (TypeError, ValueError):
+            raise ChipError("a class is (name, [globs]), not %r" % (rule,))
+        if isinstance(globs, str):
+            globs = [globs]
+        if name == "inherit":
+            index = 0
+        else:
+            if not _CLASS_NAME.match(name) or name in ("sleep", "window_start_cycle"):
+                raise ChipError("class name %r: a-z, 0-9 and _, starting with a letter, at most 39 "
+                                "characters, not sleep or window_start_cycle" % name)
+            if name not in names:
+                names.append(name)
+            index = names.index(name) + 1
+        rules.append((index, [_glob_regex(g) for g in globs]))
+    if not names:
+        raise ChipError("no classes but inherit")
+    if len(names) > 32:
+        raise ChipError("%d classes: at most 32" % len(names))
+    return names, rules
+
+
+def profile_map(elf, classes, path):
+    """Writes the class map of an image for mica2-net --profile: the class
+    of each flash word, by the source file its line table names, with
+    classes ordered (name, [globs]) rules, the first that matches wins
+    (globs relative to the repository's root, ** any directories; an
+    absolute glob for files outside it; "**" alone matches every file).
+    Class "inherit" (0) and code without line info (libgcc's arithmetic,
+    the C start-up) count for the class that ran before them; the vector
+    table's jumps count for the handler they jump to. Cycles before any
+    classed code ran go to the last class. Returns {"classes": names,
+    "words": per class (index 0: inherit), "files": {path: class}}."""
+    names, rules = _class_rules(classes)
+    with open(elf, "rb") as f:
+        data = f.read()
+    sections = _elf_sections(data, elf)
+    if ".text" not in sections:
+        raise ChipError("%s has no .text section" % elf)
+    text_addr, text = sections[".text"]
+    if text_addr != 0:
+        raise ChipError("%s: .text at 0x%x, not 0" % (elf, text_addr))
+    flash = len(text) + len(sections.get(".data", (0, b""))[1])   # as simavr loads it
+    words = (flash + 1) // 2
+    cls = bytearray(words)
+    root = os.path.realpath(paths.ROOT)
+    files = {}
+    # (both the path as written and with links resolved are matched)
+
+    def class_of(source):
+        if source not in files:
+            candidates = []
+            for full in (os.path.normpath(os.path.abspath(source)), os.path.realpath(source)):
+                rel = os.path.relpath(full, root)
+                candidates += [full] if rel.startswith("..") else [rel, full]
+            for index, regexes in rules:
+                if any(r.match(c) for r in regexes for c in candidates):
+                    files[source] = index
+                    break
+            else:
+                raise ChipError("%s: code from %s matches no class: end the classes with a catch-all "
+                                "such as (\"os\", [\"**\"])" % (elf, candidates[0]))
+        return files[source]
+    for start, end, source, _ in line_ranges(elf):
+        c = class_of(source)
+        for w in range(start // 2, min((end + 1) // 2, words)):
+            cls[w] = c
+    # the vector table: jmp (or rjmp) to the handler
+    for v in range(ATMEGA128_VECTORS):
+        a = 4 * v
+        if a + 4 > len(text) or cls[a // 2]:
+            continue
+        w0, w1 = struct.unpack_from("<HH", text, a)
+        if (w0 & 0xFE0E) == 0x940C:
+            target = ((w0 >> 4 & 0x1F) << 17 | (w0 & 1) << 16 | w1)
+        elif (w0 & 0xF000) == 0xC000:
+            off = w0 & 0x0FFF
+            target = a // 2 + 1 + (off - 0x1000 if off & 0x800 else off)
+        else:
+            continue
+        if 0 <= target < words:
+            cls[a // 2] = cls[a // 2 + 1] = cls[target]
+    header = ("%s\nwords %d\ntext_crc32 %08x\nstart %d\nclasses %s\ndata\n"
+              % (PROFILE_MAGIC, words, zlib.crc32(text) & 0xFFFFFFFF, len(names), " ".join(names)))
+    tmp = path + ".tmp"
+    with open(tmp, "wb") as f:
+        f.write(header.encode("ascii") + bytes(cls))
+    os.replace(tmp, path)
+    counts = [0] * (len(names) + 1)
+    for c in cls:
+        counts[c] += 1
+    return {"classes": names, "words": counts, "files": files}
+
+
+def _profile_args(motes, profile, tmp):
+    """--profile options for {id: classes or map file}, maps made in tmp."""
+    images = {}
+    for spec in motes:
+        ids, _, image = spec.partition("=")
+        lo, _, hi = ids.partition("-")
+        try:
+            for i in range(int(lo), int(hi or lo) + 1):
+                images[i] = image
+        except ValueError:
+            continue                                # the harness names the bad --mote
+    args, made = [], {}
+    for mote_id in sorted(profile):
+        what = profile[mote_id]
+        if isinstance(what, (str, os.PathLike)):
+            path = os.fspath(what)
+        else:
+            if mote_id not in images:
+                raise ChipError("profile of mote %s: no such mote among %s" % (mote_id, list(motes)))
+            key = (images[mote_id], repr(what))
+            if key not in made:
+                made[key] = os.path.join(tmp, "map-%d" % len(made))
+                profile_map(images[mote_id], what, made[key])
+            path = made[key]
+        args += ["--profile", "%s=%s" % (mote_id, path)]
+    return args
+
+
+def read_profile(csv, mote=None, every_ms=10):
+    """A mote's profile from its --profile-dir file: {"classes": names,
+    "every_ms", "window_start": cycles (numpy), "cycles": windows x
+    classes (numpy), "sleep": per window (numpy), "totals": {class:
+    cycles}}; with the mote's report, "boot_cycle" and "end_cycle"."""
+    import numpy as np
+    with open(csv) as f:
+        header = f.readline().strip().split(",")
+        rows = np.loadtxt(f, delimiter=",", dtype=np.int64, ndmin=2)
+    if header[0] != "window_start_cycle" or header[-1] != "sleep":
+        raise ChipError("%s is not a mica2-net profile" % csv)
+    names = header[1:-1]
+    if rows.size == 0:
+        rows = np.zeros((0, len(header)), dtype=np.int64)
+    out = {"classes": names, "every_ms": every_ms, "window_start": rows[:, 0],
+           "cycles": rows[:, 1:-1], "sleep": rows[:, -1],
+           "totals": {n: int(v) for n, v in zip(names, rows[:, 1:-1].sum(axis=0))}}
+    if mote is not None:
+        out["boot_cycle"] = mote["boot_cycle"]
+        out["end_cycle"] = mote["boot_cycle"] + mote["cycles"]
+    return out
+
+
+def iterations(prof, period_ms, skip=0):
+    """Cuts a mote's windows (read_profile()) into the iterations of an
+    application that repeats every period_ms binary ms (TMilli ticks, as
+    the firmware's periods are written; a multiple of the windows'
+    length): folds the windows modulo the period, takes the phase with the
+    fewest active cycles as the boundary, and sums each complete iteration
+    (all its windows whole: not the one the mote booted in, nor one cut by
+    the run's end) by class; drops the first `skip` of them. Returns
+    {"classes", "period_ms", "boundary_ms" (the boundary's offset within
+    the period, from cycle 0), "start_cycle" (numpy, each iteration's
+    first cycle), "cycles" (iterations x classes, numpy), "active" (their
+    sums), "median" and "max" ({class: cycles per iteration}, with
+    "active" too)}."""
+    import numpy as np
+    every = prof["every_ms"]
+    if period_ms <= 0 or period_ms % every:
+        raise ChipError("the period, %s ms, is not a multiple of the windows' %d ms" % (period_ms, every))
+    n = period_ms // every
+    starts = np.asarray(prof["window_start"], dtype=np.int64)
+    cycles = np.asarray(prof["cycles"], dtype=np.int64)
+    sleep = np.asarray(prof["sleep"], dtype=np.int64)
+    window = every * CYCLES_PER_BINARY_MS
+    k = starts // window
+    if len(k) and np.any(starts % window):
+        raise ChipError("the windows' starts are not those of %d ms windows" % every)
+    whole = cycles.sum(axis=1) + sleep == window
+    active = cycles.sum(axis=1)
+    phase = k % n
+    folded = np.bincount(phase[whole], weights=active[whole], minlength=n)
+    boundary = int(np.argmin(folded)) if whole.any() else 0
+    it = (k - boundary) // n
+    chosen = []
+    for i in np.unique(it):
+        rows = np.nonzero(it == i)[0]
+        if len(rows) == n and whole[rows].all():
+            chosen.append(rows)
+    chosen = chosen[skip:]
+    per_it = np.array([cycles[r].sum(axis=0) for r in chosen], dtype=np.int64).reshape(-1, cycles.shape[1])
+    act = per_it.sum(axis=1)
+    names = list(prof["classes"])
+    out = {"classes": names, "period_ms": period_ms, "boundary_ms": boundary * every,
+           "start_cycle": np.array([starts[r[0]] for r in chosen], dtype=np.int64),
+           "cycles": per_it, "active": act, "median": {}, "max": {}}
+    if len(chosen):
+        for j, name in enumerate(names + ["active"]):
+            col = per_it[:, j] if j < len(names) else act
+            out["median"][name] = float(np.median(col))
+            out["max"][name] = int(col.max())
+    return out
 
 
 # --- serial reports ------------------------------------------------------------------

@@ -6,7 +6,8 @@
  *
  *   mica2-net --mote ID[-ID]=IMAGE ... --seconds S [--topology F] [--loss P]
  *             [--seed N] [--boot-spread S] [--serial-dir D] [--spi-trace F]
- *             [--reg-trace F] [--led-trace F] [--json]
+ *             [--reg-trace F] [--led-trace F] [--profile ID[-ID]=MAP ...
+ *             [--profile-dir D [--profile-every MS]]] [--json]
  *
  * Each mote gets its node id patched into the flash image of .data before it
  * starts (the initial values of TOS_NODE_ID and ActiveMessageAddressC__addr,
@@ -47,6 +48,30 @@
  * its own (3.3 V is assumed, with a warning): the harness sets AREF, AVCC
  * and VCC to 3.0 V and feeds ADC0 the millivolts that make the reading come
  * out as V / 3.0 * 1024.
+ *
+ * Profiles (--profile ID=MAP): a mote's CPU cycles by class of code. MAP
+ * (tools/drl/chip.py's profile_map(), from the image's DWARF line table)
+ * gives each flash word a class, or 0, "inherit": code without line info
+ * (libgcc's multiply and divide, the C start-up) and inlined helpers the
+ * map's rules name count for the class that ran last, so a learner's 32-bit
+ * multiply is the learner's. After every instruction its cycles (the cycle
+ * counter's step, less what on_sleep counted as sleep) go to its word's
+ * class, or for inherit to the current one. When an interrupt is taken
+ * (simavr's running_ptr rises) the current class is saved and its reti
+ * restores it: a handler counts by its own lines (the SPI handler is the
+ * radio's), interrupted inherit code resumes in its caller's class. Before
+ * any classed code ran the class is the map's `start`. The map must be the
+ * image's: (.text + .data) / 2 words, rounded up, and .text's CRC-32. The
+ * report gets profile_map, profile_classes and profile_CLASS_cycles per
+ * profiled mote (classes and sleep add up to its cycles exactly);
+ * --profile-dir D writes D/mote-ID.csv: `window_start_cycle,CLASS...,sleep`,
+ * then a row per window of --profile-every MS binary milliseconds (TMilli's
+ * 1/1024 s, 7200 cycles, the unit of the firmware's periods, so that an
+ * iteration is whole windows; default 10). Window k starts at cycle
+ * k * MS * 7200 of the network's clock: the first row starts before the
+ * mote's boot, the last ends with it. run_loop is made twice, so motes
+ * without a map run as before; a profiled mote costs about 12 % more host
+ * instructions.
  *
  * Output: `name: value` lines, the run's first, then `mote ID NAME: VALUE`
  * per mote (or one JSON document with --json). A mote whose firmware
@@ -96,6 +121,12 @@
 #define FLASH_BYTES 131072		/* the ATmega128's 128 KB */
 #define AVR_MACH_MASK 0x7F		/* e_flags: EF_AVR_MACH */
 #define AVR_MACH_ATMEGA128 51		/* E_AVR_MACH_AVR51 */
+#define CYCLES_PER_BINARY_MS (CPU_HZ / 1024)	/* a TMilli tick: 7200 */
+#define PROFILE_MAGIC "mica2-net profile map 1"
+#define PROFILE_MAX_CLASSES 32
+#define PROFILE_NAME_MAX 40
+#define PROFILE_NEST 64			/* simavr's nested-interrupt stack */
+#define PROFILE_PATH_MAX 4096		/* D/mote-ID.csv, with its 0 */
 
 /* ATmega128 data-space addresses */
 #define A_SPCR 0x2D
@@ -164,6 +195,32 @@ struct mote {
 	uint16_t lowest_sp;
 	uint16_t sp_low;		/* a new lowest SP (SP_NONE: none) ... */
 	int sp_low_held;		/* ... held since, in instructions */
+
+	struct profile *prof;		/* --profile: NULL when not profiled */
+};
+
+/* A class map (--profile): one class per flash word, 0 for "inherit". */
+struct profile_map {
+	char *path;
+	uint8_t *cls;
+	uint32_t words;			/* the image's flash (.text and .data) in words */
+	uint32_t text_crc;		/* CRC-32 of the image's .text */
+	int nclasses;			/* classes 1..nclasses */
+	char names[PROFILE_MAX_CLASSES + 1][PROFILE_NAME_MAX];
+	uint8_t start;			/* the class before any classed code ran */
+};
+
+/* Cycles by class of one mote; index 0 of win[] and total[] is sleep. */
+struct profile {
+	const struct profile_map *map;
+	uint8_t cur;			/* the class that inherit code is charged to */
+	uint8_t depth;			/* interrupts nested (simavr's running_ptr) */
+	uint8_t saved[PROFILE_NEST];	/* cur when each of them was taken */
+	uint64_t sleep_at, sleep_len;	/* asleep in this instruction (on_sleep) */
+	uint64_t win_index, win_start, win_end;
+	uint64_t win[PROFILE_MAX_CLASSES + 1];
+	uint64_t total[PROFILE_MAX_CLASSES + 1];
+	FILE *csv;
 };
 
 static struct {
@@ -175,6 +232,10 @@ static struct {
 	FILE *reg_trace;
 	FILE *led_trace;
 	uint64_t limit;
+	struct profile_map *maps[MAX_MOTES];
+	int nmaps;
+	uint64_t profile_every_ms;	/* --profile-every, binary ms */
+	uint64_t profile_window;	/* the same in cycles */
 } net;
 
 /* ---- errors ---------------------------------------------------------------- */
@@ -224,6 +285,15 @@ static void help(void)
 	       "                      `reg: ID CYCLE write|read ADDR VALUE` (hex)\n"
 	       "  --led-trace F       write every LED change as `led: ID CYCLE INDEX on|off`\n"
 	       "                      (Led0 red PA2, Led1 green PA1, Led2 yellow PA0)\n"
+	       "  --profile ID=MAP    count mote ID's CPU cycles by class of code: MAP gives each\n"
+	       "                      flash word a class (tools/drl/chip.py profile_map() makes it\n"
+	       "                      from the image's line table), 0 for code charged to the class\n"
+	       "                      that ran before it; ID-ID for a range; repeat for more; reports\n"
+	       "                      `profile_CLASS_cycles`\n"
+	       "  --profile-dir D     also write D/mote-ID.csv per profiled mote: one row per window,\n"
+	       "                      its first cycle, the cycles of each class, then asleep\n"
+	       "  --profile-every MS  the windows' length in binary milliseconds, as TMilli counts\n"
+	       "                      them (1/1024 s, %llu cycles; default 10)\n"
 	       "  --json              print one JSON document instead of `name: value` lines\n"
 	       "  --timing            print the wall time of the simulation on stderr\n"
 	       "  -h, --help          this text\n"
@@ -231,7 +301,7 @@ static void help(void)
 	       "is reported with its cycle and PC and stops; the others run on; exit status 1.\n"
 	       "Input errors are one line on stderr and exit status 2.\n",
 	       prog, (unsigned long long)CPU_HZ, MAX_MOTES, CH_DEFAULT_GAIN_DBM, CH_DEFAULT_GAIN_DBM,
-	       CH_SENSITIVITY_DBM);
+	       CH_SENSITIVITY_DBM, (unsigned long long)CYCLES_PER_BINARY_MS);
 }
 
 /* ---- images ------------------------------------------------------------------ */
@@ -448,6 +518,272 @@ static struct image *image_for(const char *path)
 	return &net.images[net.nimages++];
 }
 
+/* ---- profiles (--profile) ------------------------------------------------ */
+
+/* The map file, as tools/drl/chip.py's profile_map() writes it:
+ *
+ *   mica2-net profile map 1
+ *   words N                      the image's .text and .data, in words
+ *   text_crc32 XXXXXXXX          CRC-32 (zlib's) of the image's .text
+ *   start K                      the class charged before any classed code
+ *   classes NAME1 NAME2 ...      classes 1, 2, ... ([a-z][a-z0-9_]*)
+ *   data
+ *   N bytes: the class of each flash word, 0 = inherit
+ */
+
+static uint32_t crc32_of(const uint8_t *p, size_t n)
+{
+	uint32_t c = 0xFFFFFFFFu;
+	for (size_t i = 0; i < n; i++) {
+		c ^= p[i];
+		for (int k = 0; k < 8; k++)
+			c = (c >> 1) ^ (0xEDB88320u & -(c & 1));
+	}
+	return ~c;
+}
+
+static void map_error(const char *path, const char *fmt, ...)
+{
+	char msg[256];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof(msg), fmt, ap);
+	va_end(ap);
+	input_error("profile map %s: %s", path, msg);
+}
+
+/* The next header line of a map (without its newline), or NULL at the end
+ * of the file. */
+static char *map_line(char **at, char *end)
+{
+	char *line = *at, *nl;
+	if (line >= end)
+		return NULL;
+	nl = memchr(line, '\n', (size_t)(end - line));
+	if (!nl)
+		return NULL;
+	*nl = 0;
+	*at = nl + 1;
+	return line;
+}
+
+static int valid_class_name(const char *n)
+{
+	if (!*n || strlen(n) >= PROFILE_NAME_MAX || *n < 'a' || *n > 'z')
+		return 0;
+	for (; *n; n++)
+		if (!((*n >= 'a' && *n <= 'z') || (*n >= '0' && *n <= '9') || *n == '_'))
+			return 0;
+	return 1;
+}
+
+static struct profile_map *load_map(const char *path)
+{
+	struct profile_map *m;
+	FILE *f;
+	char *buf = NULL, *at, *end, *line, *save = NULL, *tok;
+	size_t cap = 0, len = 0, n;
+	unsigned long words, crc, start;
+	char *e1;
+
+	for (int i = 0; i < net.nmaps; i++)
+		if (strcmp(net.maps[i]->path, path) == 0)
+			return net.maps[i];
+	m = calloc(1, sizeof(*m));
+	if (!m || !(m->path = strdup(path))) {
+		fprintf(stderr, "%s: out of memory\n", prog);
+		exit(1);
+	}
+	f = fopen(path, "rb");
+	if (!f)
+		input_error("cannot read profile map %s: %s", path, strerror(errno));
+	for (;;) {
+		if (len == cap) {
+			cap = cap ? 2 * cap : 65536;
+			if (!(buf = realloc(buf, cap + 1))) {
+				fprintf(stderr, "%s: out of memory\n", prog);
+				exit(1);
+			}
+		}
+		n = fread(buf + len, 1, cap - len, f);
+		len += n;
+		if (n == 0)
+			break;
+		if (len > 16 * FLASH_BYTES)
+			map_error(path, "more than %u bytes: not a profile map", 16 * FLASH_BYTES);
+	}
+	if (ferror(f))
+		input_error("cannot read profile map %s: %s", path, strerror(errno));
+	fclose(f);
+	at = buf;
+	end = buf + len;
+
+	line = map_line(&at, end);
+	if (!line || strcmp(line, PROFILE_MAGIC) != 0)
+		map_error(path, "not a profile map (its first line is not '%s')", PROFILE_MAGIC);
+	line = map_line(&at, end);
+	if (!line || strncmp(line, "words ", 6) != 0 || (errno = 0, words = strtoul(line + 6, &e1, 10), errno) ||
+	    *e1 || line[6] < '0' || line[6] > '9' || words == 0 || words > FLASH_BYTES / 2)
+		map_error(path, "line 2 is not 'words N' with N from 1 to %u", FLASH_BYTES / 2);
+	line = map_line(&at, end);
+	if (!line || strncmp(line, "text_crc32 ", 11) != 0 || strlen(line + 11) != 8 ||
+	    (crc = strtoul(line + 11, &e1, 16), *e1))
+		map_error(path, "line 3 is not 'text_crc32 XXXXXXXX' (8 hex digits)");
+	line = map_line(&at, end);
+	if (!line || strncmp(line, "start ", 6) != 0 || line[6] < '0' || line[6] > '9' ||
+	    (start = strtoul(line + 6, &e1, 10), *e1))
+		map_error(path, "line 4 is not 'start K'");
+	line = map_line(&at, end);
+	if (!line || strncmp(line, "classes ", 8) != 0)
+		map_error(path, "line 5 is not 'classes NAME...'");
+	for (tok = strtok_r(line + 8, " ", &save); tok; tok = strtok_r(NULL, " ", &save)) {
+		if (!valid_class_name(tok) || strcmp(tok, "sleep") == 0 || strcmp(tok, "inherit") == 0 ||
+		    strcmp(tok, "window_start_cycle") == 0)
+			map_error(path, "'%s' is not a class name (a-z, 0-9, _, starting with a letter, "
+				  "at most %d characters, not sleep, inherit or window_start_cycle)", tok,
+				  PROFILE_NAME_MAX - 1);
+		for (int k = 1; k <= m->nclasses; k++)
+			if (strcmp(m->names[k], tok) == 0)
+				map_error(path, "class '%s' is named twice", tok);
+		if (m->nclasses == PROFILE_MAX_CLASSES)
+			map_error(path, "more than %d classes", PROFILE_MAX_CLASSES);
+		m->nclasses++;
+		strcpy(m->names[m->nclasses], tok);
+	}
+	if (!m->nclasses)
+		map_error(path, "no classes on line 5");
+	if (start < 1 || start > (unsigned long)m->nclasses)
+		map_error(path, "start class %lu is not one of its %d classes", start, m->nclasses);
+	line = map_line(&at, end);
+	if (!line || strcmp(line, "data") != 0)
+		map_error(path, "line 6 is not 'data'");
+	if ((size_t)(end - at) != words)
+		map_error(path, "%s: %zu bytes of class data, its header says %lu words",
+			  (size_t)(end - at) < words ? "truncated" : "too long", (size_t)(end - at), words);
+	for (unsigned long w = 0; w < words; w++)
+		if ((uint8_t)at[w] > m->nclasses)
+			map_error(path, "word %lu (byte address 0x%05lx) has class %u; there are %d classes", w,
+				  2 * w, (uint8_t)at[w], m->nclasses);
+	m->words = (uint32_t)words;
+	m->text_crc = (uint32_t)crc;
+	m->start = (uint8_t)start;
+	m->cls = calloc(FLASH_BYTES / 2, 1);	/* all of the flash: inherit past the image */
+	if (!m->cls) {
+		fprintf(stderr, "%s: out of memory\n", prog);
+		exit(1);
+	}
+	memcpy(m->cls, at, words);
+	free(buf);
+	net.maps[net.nmaps++] = m;
+	return m;
+}
+
+/* The map must be the image's: as many words, the same code. */
+static void check_map(const struct profile_map *m, const struct image *im)
+{
+	uint32_t words = (im->fw.flashsize + 1) / 2;
+	uint32_t crc;
+	if (m->words != words)
+		input_error("profile map %s is for an image of %u flash words; %s has %u (.text and .data): "
+			    "made from another image?", m->path, m->words, im->path, words);
+	crc = crc32_of(im->fw.flash, im->code_end);
+	if (crc != m->text_crc)
+		input_error("profile map %s is for another image than %s: .text CRC-32 %08x, not %08x",
+			    m->path, im->path, m->text_crc, crc);
+}
+
+/* Window k of the run: [k * W, (k + 1) * W) cycles. */
+static uint64_t window_start(uint64_t k)
+{
+	return k * net.profile_window;
+}
+
+static void profile_flush(struct mote *mo)
+{
+	struct profile *p = mo->prof;
+	int n = p->map->nclasses;
+	for (int c = 0; c <= n; c++)
+		p->total[c] += p->win[c];
+	if (p->csv) {
+		fprintf(p->csv, "%" PRIu64, p->win_start);
+		for (int c = 1; c <= n; c++)
+			fprintf(p->csv, ",%" PRIu64, p->win[c]);
+		fprintf(p->csv, ",%" PRIu64 "\n", p->win[0]);
+	}
+	memset(p->win, 0, sizeof(p->win));
+	p->win_index++;
+	p->win_start = p->win_end;
+	p->win_end = window_start(p->win_index + 1);
+}
+
+static void profile_charge_slow(struct mote *mo, int cls, uint64_t from, uint64_t to)
+{
+	struct profile *p = mo->prof;
+	while (to > p->win_end) {
+		if (from < p->win_end) {
+			p->win[cls] += p->win_end - from;
+			from = p->win_end;
+		}
+		profile_flush(mo);
+	}
+	p->win[cls] += to - from;
+}
+
+/* Cycles [from, to) to class cls (0: sleep), window by window. */
+static inline void profile_charge(struct mote *mo, int cls, uint64_t from, uint64_t to)
+{
+	struct profile *p = mo->prof;
+	if (to <= p->win_end)
+		p->win[cls] += to - from;
+	else
+		profile_charge_slow(mo, cls, from, to);
+}
+
+static void profile_open(struct mote *mo, const struct profile_map *m, const char *dir)
+{
+	struct profile *p = calloc(1, sizeof(*p));
+	uint64_t k;
+	if (!p) {
+		fprintf(stderr, "%s: out of memory\n", prog);
+		exit(1);
+	}
+	p->map = m;
+	p->cur = m->start;
+	k = mo->boot_cycle / net.profile_window;	/* the window of the boot */
+	p->win_index = k;
+	p->win_start = window_start(k);
+	p->win_end = window_start(k + 1);
+	if (dir) {
+		char path[PROFILE_PATH_MAX];
+		if (snprintf(path, sizeof(path), "%s/mote-%u.csv", dir, mo->id) >= (int)sizeof(path))
+			input_error("--profile-dir %s is too long for its files' names", dir);
+		p->csv = fopen(path, "w");
+		if (!p->csv)
+			input_error("cannot write %s: %s", path, strerror(errno));
+		fprintf(p->csv, "window_start_cycle");
+		for (int c = 1; c <= m->nclasses; c++)
+			fprintf(p->csv, ",%s", m->names[c]);
+		fprintf(p->csv, ",sleep\n");
+	}
+	mo->prof = p;
+}
+
+/* The last window, up to the mote's end. */
+static void profile_close(struct mote *mo)
+{
+	struct profile *p = mo->prof;
+	uint64_t any = 0;
+	for (int c = 0; c <= p->map->nclasses; c++)
+		any |= p->win[c];
+	if (any)
+		profile_flush(mo);
+	if (p->csv && fclose(p->csv) != 0) {
+		fprintf(stderr, "%s: cannot write the profile of mote %u: %s\n", prog, mo->id, strerror(errno));
+		exit(1);
+	}
+	p->csv = NULL;
+}
+
 /* ---- the mote's pins ------------------------------------------------------- */
 
 static struct mote *mote_of(avr_t *avr)
@@ -481,6 +817,11 @@ static void on_sleep(avr_t *avr, avr_cycle_count_t how_long)
 {
 	struct mote *mo = mote_of(avr);
 	mo->sleep_cycles[mica2_sleep_mode(avr)] += 1 + how_long;
+	if (mo->prof) {
+		/* charged when the instruction is over (run_loop) */
+		mo->prof->sleep_at = avr->cycle;
+		mo->prof->sleep_len = 1 + how_long;
+	}
 }
 
 static void led_update(struct mote *mo)
@@ -799,21 +1140,80 @@ static void stack_overflow(struct mote *mo, uint16_t sp)
 		  "0x%04x)", sp, mo->image->static_end);
 }
 
-static void run_to(struct mote *mo, uint64_t B)
+/* A profiled mote's instruction, [c0, c1), slept (a sleep instruction, or
+ * asleep until an interrupt): charged around the sleep on_sleep recorded. */
+static void profile_charge_sleep(struct mote *mo, int cls, uint64_t c0, uint64_t c1)
+{
+	struct profile *p = mo->prof;
+	uint64_t from = p->sleep_at, to = p->sleep_at + p->sleep_len;
+	profile_charge(mo, cls, c0, from);
+	profile_charge(mo, 0, from, to);
+	profile_charge(mo, cls, to, c1);
+	p->sleep_len = 0;
+}
+
+/* Interrupts taken or left: the class charged for inherit code is saved
+ * when one is taken and brought back by its reti. */
+static uint8_t profile_nest(struct profile *p, uint8_t depth, uint8_t cur)
+{
+	while (p->depth < depth) {
+		if (p->depth < PROFILE_NEST)
+			p->saved[p->depth] = cur;
+		p->depth++;
+	}
+	while (p->depth > depth) {
+		p->depth--;
+		if (p->depth < PROFILE_NEST)
+			cur = p->saved[p->depth];
+	}
+	return cur;
+}
+
+/* run_to's loop, made twice: profiled is a constant, so the motes without
+ * a profile run the loop they always did. */
+static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint64_t B, const int profiled)
 {
 	avr_t *avr = mo->avr;
 	const struct image *im = mo->image;
 	uint32_t code_end = im->code_end;
 	uint16_t sp;
+	struct profile *p = mo->prof;
+	const uint8_t *cls = profiled ? p->map->cls : NULL;
+	uint8_t cur = profiled ? p->cur : 0;
+	uint64_t win_end = profiled ? p->win_end : 0;
 
-	if (mo->state != MOTE_RUNNING)
-		return;
-	simavr_error[0] = 0;
-	if (avr->cycle < B)
-		avr_cycle_timer_register(avr, B - avr->cycle, step_end, mo);
 	while (avr->cycle < B) {
 		int state;
-		avr->run(avr);
+		if (profiled) {
+			/* The instruction's cycles go to the class of its flash word,
+			 * or for inherit (0), to the class that ran last. */
+			uint64_t c0 = avr->cycle, c1;
+			uint8_t depth;
+			if (avr->state == cpu_Running) {
+				/* the PC is inside the program (checked after every
+				 * instruction), and the map covers all the flash */
+				uint8_t c = cls[(avr->pc >> 1) & (FLASH_BYTES / 2 - 1)];
+				if (c)
+					cur = c;
+			}
+			avr->run(avr);
+			c1 = avr->cycle;
+			if (p->sleep_len) {
+				profile_charge_sleep(mo, cur, c0, c1);
+				win_end = p->win_end;
+			} else if (c1 <= win_end) {
+				p->win[cur] += c1 - c0;
+			} else {
+				profile_charge_slow(mo, cur, c0, c1);
+				win_end = p->win_end;
+			}
+			depth = avr->interrupts.running_ptr;
+			if (depth != p->depth)
+				cur = profile_nest(p, depth, cur);
+			p->cur = cur;
+		} else {
+			avr->run(avr);
+		}
 		state = avr->state;
 		if (state == cpu_Crashed) {
 			stop_mote(mo, MOTE_CRASHED, "simavr stopped the CPU%s%s", simavr_error[0] ? ": " : "",
@@ -862,6 +1262,20 @@ static void run_to(struct mote *mo, uint64_t B)
 			  im->static_end);
 }
 
+static void run_to(struct mote *mo, uint64_t B)
+{
+	avr_t *avr = mo->avr;
+	if (mo->state != MOTE_RUNNING)
+		return;
+	simavr_error[0] = 0;
+	if (avr->cycle < B)
+		avr_cycle_timer_register(avr, B - avr->cycle, step_end, mo);
+	if (mo->prof)
+		run_loop(mo, B, 1);
+	else
+		run_loop(mo, B, 0);
+}
+
 static void finish_mote(struct mote *mo)
 {
 	uint64_t now = mo->state == MOTE_RUNNING ? mo->avr->cycle : mo->stop_cycle;
@@ -872,6 +1286,8 @@ static void finish_mote(struct mote *mo)
 	cc_finish(&mo->cc, now);
 	if (mo->serial)
 		fclose(mo->serial);
+	if (mo->prof)
+		profile_close(mo);
 }
 
 static unsigned stack_max(const struct mote *mo)
@@ -999,6 +1415,18 @@ static void report_mote(const struct mote *mo)
 		out_u64(name, mo->sleep_cycles[i]);
 	}
 	out_double("cpu_duty_cycle", total ? (double)(total - asleep) / (double)total : 0.0, 6);
+	if (mo->prof) {
+		const struct profile_map *m = mo->prof->map;
+		char classes[PROFILE_MAX_CLASSES * PROFILE_NAME_MAX + 1], *q = classes;
+		for (int c = 1; c <= m->nclasses; c++)
+			q += sprintf(q, "%s%s", c > 1 ? " " : "", m->names[c]);
+		out_str("profile_map", m->path);
+		out_str("profile_classes", classes);
+		for (int c = 1; c <= m->nclasses; c++) {
+			snprintf(name, sizeof(name), "profile_%s_cycles", m->names[c]);
+			out_u64(name, mo->prof->total[c]);
+		}
+	}
 	for (int i = 0; i < CC_NMODES; i++) {
 		snprintf(name, sizeof(name), "radio_%s_cycles", cc_mode_names[i]);
 		out_u64(name, cc->mode_cycles[i]);
@@ -1049,43 +1477,46 @@ static void report_mote(const struct mote *mo)
 
 struct spec {
 	unsigned lo, hi;
-	const char *image;
+	const char *image;		/* the file after '=' */
+	const char *text;		/* the whole option value */
 };
 
-static unsigned parse_id(const char *text, size_t len, const char *spec)
+static unsigned parse_id(const char *opt, const char *text, size_t len, const char *spec)
 {
 	char buf[16];
 	char *end;
 	unsigned long v;
 	if (len == 0 || len >= sizeof(buf))
-		usage_error("--mote %s: '%.*s' is not a node id (0-65534)", spec, (int)len, text);
+		usage_error("%s %s: '%.*s' is not a node id (0-65534)", opt, spec, (int)len, text);
 	memcpy(buf, text, len);
 	buf[len] = 0;
 	for (size_t i = 0; i < len; i++)
 		if (buf[i] < '0' || buf[i] > '9')
-			usage_error("--mote %s: '%s' is not a node id (0-65534)", spec, buf);
+			usage_error("%s %s: '%s' is not a node id (0-65534)", opt, spec, buf);
 	errno = 0;
 	v = strtoul(buf, &end, 10);
 	if (errno || *end || v > 65534)
-		usage_error("--mote %s: node id %s is outside 0-65534", spec, buf);
+		usage_error("%s %s: node id %s is outside 0-65534", opt, spec, buf);
 	return (unsigned)v;
 }
 
-static void parse_spec(const char *text, struct spec *s)
+/* ID=FILE or ID-ID=FILE, of --mote (FILE an image) or --profile (a map) */
+static void parse_spec(const char *opt, const char *what, const char *text, struct spec *s)
 {
 	const char *eq = strchr(text, '='), *dash;
 	if (!eq || eq == text || !eq[1])
-		usage_error("--mote needs ID=IMAGE or ID-ID=IMAGE, not '%s'", text);
+		usage_error("%s needs ID=%s or ID-ID=%s, not '%s'", opt, what, what, text);
 	dash = memchr(text, '-', (size_t)(eq - text));
 	if (dash) {
-		s->lo = parse_id(text, (size_t)(dash - text), text);
-		s->hi = parse_id(dash + 1, (size_t)(eq - dash - 1), text);
+		s->lo = parse_id(opt, text, (size_t)(dash - text), text);
+		s->hi = parse_id(opt, dash + 1, (size_t)(eq - dash - 1), text);
 		if (s->hi < s->lo)
-			usage_error("--mote %s: the range %u-%u is empty", text, s->lo, s->hi);
+			usage_error("%s %s: the range %u-%u is empty", opt, text, s->lo, s->hi);
 	} else {
-		s->lo = s->hi = parse_id(text, (size_t)(eq - text), text);
+		s->lo = s->hi = parse_id(opt, text, (size_t)(eq - text), text);
 	}
 	s->image = eq + 1;
+	s->text = text;
 }
 
 static double parse_real(const char *opt, const char *text)
@@ -1215,8 +1646,9 @@ static double wall_clock(void)
 
 int main(int argc, char **argv)
 {
-	struct spec specs[MAX_MOTES];
-	int nspecs = 0, timing = 0, crashed = 0;
+	struct spec specs[MAX_MOTES], pspecs[MAX_MOTES];
+	int nspecs = 0, npspecs = 0, timing = 0, crashed = 0;
+	const char *profile_dir = NULL, *profile_every = NULL;
 	double seconds = 0.0, loss = -1.0, boot_spread = 0.0;
 	const char *topology = NULL, *serial_dir = NULL, *spi_trace = NULL, *reg_trace = NULL;
 	const char *led_trace = NULL;
@@ -1245,7 +1677,8 @@ int main(int argc, char **argv)
 		if (strcmp(a, "--mote") != 0 && strcmp(a, "--seconds") != 0 && strcmp(a, "--topology") != 0 &&
 		    strcmp(a, "--loss") != 0 && strcmp(a, "--seed") != 0 && strcmp(a, "--serial-dir") != 0 &&
 		    strcmp(a, "--spi-trace") != 0 && strcmp(a, "--reg-trace") != 0 &&
-		    strcmp(a, "--led-trace") != 0 &&
+		    strcmp(a, "--led-trace") != 0 && strcmp(a, "--profile") != 0 &&
+		    strcmp(a, "--profile-dir") != 0 && strcmp(a, "--profile-every") != 0 &&
 		    strcmp(a, "--boot-spread") != 0)
 			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
 		if (i + 1 >= argc)
@@ -1254,7 +1687,7 @@ int main(int argc, char **argv)
 		if (strcmp(a, "--mote") == 0) {
 			if (nspecs == MAX_MOTES)
 				usage_error("at most %d motes", MAX_MOTES);
-			parse_spec(v, &specs[nspecs++]);
+			parse_spec(a, "IMAGE", v, &specs[nspecs++]);
 		} else if (strcmp(a, "--seconds") == 0) {
 			seconds = parse_real(a, v);
 			if (seconds <= 0.0)
@@ -1285,6 +1718,22 @@ int main(int argc, char **argv)
 			spi_trace = v;
 		} else if (strcmp(a, "--led-trace") == 0) {
 			led_trace = v;
+		} else if (strcmp(a, "--profile") == 0) {
+			if (npspecs == MAX_MOTES)
+				usage_error("at most %d --profile options", MAX_MOTES);
+			parse_spec(a, "MAPFILE", v, &pspecs[npspecs++]);
+		} else if (strcmp(a, "--profile-dir") == 0) {
+			profile_dir = v;
+		} else if (strcmp(a, "--profile-every") == 0) {
+			char *end;
+			unsigned long long ms;
+			profile_every = v;
+			errno = 0;
+			ms = strtoull(v, &end, 10);
+			if (!*v || *v < '0' || *v > '9' || errno || *end || ms == 0 || ms > 1000000000ULL)
+				usage_error("--profile-every must be a whole number of (binary) milliseconds from 1 "
+					    "to 1000000000, not '%s'", v);
+			net.profile_every_ms = ms;
 		} else {
 			reg_trace = v;
 		}
@@ -1293,6 +1742,18 @@ int main(int argc, char **argv)
 		usage_error("no --mote given");
 	if (seconds <= 0.0)
 		usage_error("no --seconds given");
+	if (profile_dir && !npspecs)
+		usage_error("--profile-dir without --profile: no mote is profiled");
+	if (profile_every && !profile_dir)
+		usage_error("--profile-every sets the windows of --profile-dir's files: give --profile-dir");
+	if (!net.profile_every_ms)
+		net.profile_every_ms = 10;
+	net.profile_window = net.profile_every_ms * CYCLES_PER_BINARY_MS;
+	for (int s = 0; s < npspecs; s++)
+		for (int t = 0; t < s; t++)
+			if (pspecs[s].lo <= pspecs[t].hi && pspecs[t].lo <= pspecs[s].hi)
+				usage_error("--profile ids %u-%u and %u-%u overlap", pspecs[t].lo, pspecs[t].hi,
+					    pspecs[s].lo, pspecs[s].hi);
 
 	/* motes, by id; ranges must not overlap */
 	for (int s = 0; s < nspecs; s++) {
@@ -1358,6 +1819,30 @@ int main(int argc, char **argv)
 		ch_set_loss_all(net.ch, loss);
 	for (int i = 0; i < net.n; i++)
 		setup_mote(&net.motes[i], serial_dir);
+	if (profile_dir) {
+		struct stat sb;
+		if (strlen(profile_dir) + sizeof("/mote-65534.csv") > PROFILE_PATH_MAX)
+			input_error("--profile-dir %s is too long: its files' names would pass %d characters",
+				    profile_dir, PROFILE_PATH_MAX - 1);
+		if (stat(profile_dir, &sb) != 0 && mkdir(profile_dir, 0777) != 0)
+			input_error("cannot make --profile-dir %s: %s", profile_dir, strerror(errno));
+		if (stat(profile_dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+			input_error("--profile-dir %s is not a directory", profile_dir);
+	}
+	for (int s = 0; s < npspecs; s++) {
+		/* every id of the range must be a mote of the run */
+		for (unsigned id = pspecs[s].lo; id <= pspecs[s].hi; id++)
+			if (mote_index_of(id) < 0)
+				input_error("--profile %s: mote %u has no --mote", pspecs[s].text, id);
+	}
+	for (int s = 0; s < npspecs; s++) {
+		struct profile_map *m = load_map(pspecs[s].image);
+		for (unsigned id = pspecs[s].lo; id <= pspecs[s].hi; id++) {
+			struct mote *mo = &net.motes[mote_index_of(id)];
+			check_map(m, mo->image);
+			profile_open(mo, m, profile_dir);
+		}
+	}
 
 	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
 	simavr_error[0] = 0;
