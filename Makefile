@@ -19,6 +19,8 @@ SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/te
             apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter apps/tests/TestRadioControl
 MICA2_APPS := apps/Blink apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
               apps/tests/TestEnergy apps/tests/TestRadioControl apps/tests/TestScheduler apps/tests/TestTimers
+# Every learner that fits a Mica2 (all but the centralized one), on Setting 2.
+MICA2_LEARNERS := il gr dr dvf optdrl fmq fmqb cql wolf
 HARNESS := platforms/mica2/simavr
 
 .PHONY: all deps sim mica2 test bench clean help
@@ -35,6 +37,8 @@ sim:
 
 mica2:
 	@for app in $(MICA2_APPS); do $(MAKE) -s -C $$app mica2 || exit 1; done
+	@for drl in $(MICA2_LEARNERS); do $(MAKE) -s -C apps/LightGrid mica2 DRL=$$drl || exit 1; done
+	@$(MAKE) -s -C apps/RoomNode mica2
 	@$(MAKE) -s -C $(HARNESS)
 
 test:
@@ -44,7 +48,7 @@ bench:
 	scripts/lightgrid bench
 
 clean:
-	@for app in $(SIM_APPS) $(MICA2_APPS); do rm -rf $$app/build; done
+	@for app in $(SIM_APPS) $(MICA2_APPS) apps/RoomNode; do rm -rf $$app/build; done
 	rm -rf lib/lightgrid/build
 	@$(MAKE) -s -C $(HARNESS) clean
 	rm -rf build
