@@ -12,10 +12,13 @@
  *  - POWER_DOWN with no timer at all (only external interrupts wake it).
  * The mode is worked out from the registers at each sleep, so McuPowerState
  * has nothing to record. SchedulerBasicP calls sleep() with interrupts off,
- * and it returns with them off again. */
+ * and it returns with them off again. McuActivity hears of every sleep
+ * (ActivityTimeC's meter of active time; nothing when it is not wired): as
+ * the sleep begins, just before and just after the sleep instruction. */
 module McuSleepC @safe() {
   provides interface McuSleep;
   provides interface McuPowerState;
+  uses interface McuActivity;
 }
 implementation {
   enum {
@@ -47,13 +50,17 @@ implementation {
   }
 
   async command void McuSleep.sleep() {
-    uint8_t mode = sleepMode();
+    uint8_t mode;
+
+    call McuActivity.goingToSleep();
+    mode = sleepMode();
 
     /* Sleeping while a Timer0 register write is still crossing into the
      * 32 kHz domain can lose the write or the wake-up; wait for it. */
     if (ASSR & _BV(AS0))
       atm128_wait_timer0_async();
     MCUCR = (MCUCR & ~SLEEP_MASK) | mode | _BV(SE);
+    call McuActivity.sleeping();
     /* The instruction after sei always runs before an interrupt, so an
      * interrupt that is already pending wakes the sleep at once instead of
      * slipping in between. The nop is for simavr 1.6, which takes a pending
@@ -61,8 +68,13 @@ implementation {
      * return at once and cli close the window again, for ever. On the mote
      * it costs one cycle. */
     asm volatile("sei\n\tsleep\n\tnop\n\tcli" : : : "memory");
+    call McuActivity.woken();
     MCUCR &= ~_BV(SE);
   }
 
   async command void McuPowerState.update() { }
+
+  default async command void McuActivity.goingToSleep() { }
+  default async command void McuActivity.sleeping() { }
+  default async command void McuActivity.woken() { }
 }

@@ -1,18 +1,30 @@
 #include "CC1000Const.h"
+#include "RadioActivity.h"
 
 /* The CC1000's configuration: the init and calibration sequence, tuning to
  * a preset or to any frequency, the power states and the output power. The
  * datasheet's order is followed throughout: reset with the crystal running,
  * program the modem, tune, then calibrate the receive and the transmit
- * synthesizer paths each with the amplifier off. */
+ * synthesizer paths each with the amplifier off. Every write to MAIN, the
+ * register that sets the power state, is followed by RadioActivity.changed
+ * (for the Mica2's ActivityTimeC; nothing when it is not wired). */
 module CC1000ControlP @safe() {
   provides interface CC1000Control;
+  provides interface RadioActivity;
   uses interface HplCC1000;
   uses interface BusyWait<TMicro, uint16_t>;
 }
 implementation {
   uint8_t txCurrent, rxCurrent, power;
   bool calibrationFailed;
+
+  /* MAIN is only ever written with one of the CC1K_MAIN_* states; of those
+   * only RX and TX have the receiver or the transmitter on. */
+  void setMain(uint8_t main) {
+    call HplCC1000.write(CC1K_MAIN, main);
+    signal RadioActivity.changed(main == CC1K_MAIN_RX ? RADIO_ACTIVITY_RX
+                                 : main == CC1K_MAIN_TX ? RADIO_ACTIVITY_TX : RADIO_ACTIVITY_OFF);
+  }
 
   void writeRegs(uint8_t first, const uint8_t* values, uint8_t n) {
     uint8_t i;
@@ -39,11 +51,11 @@ implementation {
     call HplCC1000.write(CC1K_PA_POW, 0);
     call HplCC1000.write(CC1K_TEST4, CC1K_TEST4_SETTING);
 
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_RX);
+    setMain(CC1K_MAIN_RX);
     call HplCC1000.write(CC1K_CURRENT, rxCurrent);
     calibrateOne();
 
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_TX);
+    setMain(CC1K_MAIN_TX);
     call HplCC1000.write(CC1K_CURRENT, txCurrent);
     call HplCC1000.write(CC1K_PA_POW, 0);
     calibrateOne();
@@ -52,8 +64,8 @@ implementation {
   }
 
   command void CC1000Control.init() {
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_RESET);
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_CORE_ON);
+    setMain(CC1K_MAIN_RESET);
+    setMain(CC1K_MAIN_CORE_ON);
     call BusyWait.wait(CC1K_CORE_SETTLE_US);
 
     call HplCC1000.write(CC1K_MODEM2, 0);
@@ -154,11 +166,11 @@ implementation {
   }
 
   async command void CC1000Control.coreOn() {
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_CORE_ON);
+    setMain(CC1K_MAIN_CORE_ON);
   }
 
   async command void CC1000Control.biasOn() {
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_BIAS_ON);
+    setMain(CC1K_MAIN_BIAS_ON);
   }
 
   async command void CC1000Control.rxMode() {
@@ -166,7 +178,7 @@ implementation {
     atomic current = rxCurrent;
     call HplCC1000.write(CC1K_CURRENT, current);
     call HplCC1000.write(CC1K_PA_POW, 0);
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_RX);
+    setMain(CC1K_MAIN_RX);
     call BusyWait.wait(CC1K_RX_SETTLE_US);
   }
 
@@ -178,7 +190,7 @@ implementation {
       current = txCurrent;
       pa = power;
     }
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_TX);
+    setMain(CC1K_MAIN_TX);
     call HplCC1000.write(CC1K_CURRENT, current);
     call BusyWait.wait(CC1K_TX_SETTLE_US);
     call HplCC1000.write(CC1K_PA_POW, pa);
@@ -186,7 +198,7 @@ implementation {
   }
 
   async command void CC1000Control.off() {
-    call HplCC1000.write(CC1K_MAIN, CC1K_MAIN_POWER_DOWN);
+    setMain(CC1K_MAIN_POWER_DOWN);
     call HplCC1000.write(CC1K_PA_POW, 0);
   }
 
@@ -201,4 +213,6 @@ implementation {
   async command bool CC1000Control.calibrated() {
     atomic return !calibrationFailed;
   }
+
+  default async event void RadioActivity.changed(uint8_t state) { }
 }

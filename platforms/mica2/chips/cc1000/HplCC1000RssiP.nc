@@ -7,11 +7,15 @@
  * then takes 13 ADC clocks (113 us) instead of the 25 of a cold start, which
  * narrows the window in which two motes' clear-channel readings miss each
  * other's carrier. The radio calls off() when it stops listening, since an
- * enabled ADC keeps the MCU out of its deeper sleep modes. */
+ * enabled ADC keeps the MCU out of its deeper sleep modes. A conversion
+ * ends while the MCU sleeps between radio bytes, and the interrupt, which
+ * runs the clear-channel logic, tells McuActivity first thing (as
+ * HplCC1000SpiP's does). */
 module HplCC1000RssiP @safe() {
   provides interface ReadNow<uint16_t> as Rssi[uint8_t client];
   provides async command void cancel();
   provides async command void off();
+  uses interface McuActivity;
 }
 implementation {
   enum {
@@ -49,8 +53,11 @@ implementation {
   }
 
   ATM128_ISR(ADC_vect) {
-    uint8_t client = current;
-    uint16_t value = ADCL;
+    uint8_t client;
+    uint16_t value;
+    call McuActivity.woken();
+    client = current;
+    value = ADCL;
     value |= (uint16_t)ADCH << 8;
     ADCSRA = ADC_ON;
     current = 0;
@@ -59,4 +66,5 @@ implementation {
   }
 
   default async event void Rssi.readDone[uint8_t client](error_t result, uint16_t val) { }
+  default async command void McuActivity.woken() { }
 }

@@ -4,10 +4,16 @@
  * the SPI port, which runs as a slave in mode 0; data in on MOSI (PB2) and
  * out on MISO (PB3). /SS (PB0) is released while the port is on and driven
  * low while it is off. The port is switched off altogether when the radio
- * does not listen, so that the MCU may sleep deeper than IDLE. */
+ * does not listen, so that the MCU may sleep deeper than IDLE.
+ *
+ * While the radio listens or sends, this interrupt wakes the MCU from IDLE
+ * once a radio byte, and most of the MCU's active time is spent in it: it
+ * tells McuActivity (the Mica2's ActivityTimeC, when wired) first thing, so
+ * that the meter counts it as active time. */
 module HplCC1000SpiP @safe() {
   provides interface Init as PlatformInit;
   provides interface HplCC1000Spi;
+  uses interface McuActivity;
 }
 implementation {
   enum {
@@ -26,6 +32,7 @@ implementation {
   /* Reading SPDR after SPSR clears SPIF, and the data is the radio's. */
   ATM128_ISR(SPI_STC_vect) {
     uint8_t data;
+    call McuActivity.woken();
     (void)SPSR;
     data = SPDR;
     signal HplCC1000Spi.dataReady(data);
@@ -59,4 +66,5 @@ implementation {
   }
 
   default async event void HplCC1000Spi.dataReady(uint8_t data) { }
+  default async command void McuActivity.woken() { }
 }
