@@ -71,7 +71,6 @@ implementation {
     INTERRUPT_CYCLES = 24,
   };
   /* (Not enums: these do not fit an int.) */
-#define ACTIVITY_CYCLES_PER_5MS 36864UL      /* 7372800 Hz x 5 ms */
 #define ACTIVITY_CARRY_CYCLES 1207959552UL   /* 32768 x 5 ms */
 #define ACTIVITY_CARRY_MS 163840UL
 #define ACTIVITY_LAP_CYCLES 65536UL
@@ -96,11 +95,11 @@ implementation {
   }
 
   /* The boot clock in 1/1024 s: 1024 cycles a count, 7200 a tick. */
-  uint32_t bootTicks() {
+  uint32_t bootTicks() __attribute__((noinline)) {
     return (uint32_t)TCNT3 * 32 / 225;
   }
 
-  uint32_t radioNow() {
+  uint32_t radioNow() __attribute__((noinline)) {
     return booted ? call LocalTime.get() + tickOffset : bootTicks();
   }
 
@@ -118,13 +117,13 @@ implementation {
     atomic {
       uint16_t count = TCNT3;
 
+      tickOffset = bootTicks() - call LocalTime.get();
       TCCR3B = T3_CLK1;
       TCNT3 = 0;
       ETIFR = _BV(TOV3);
       ETIMSK |= _BV(TOIE3);
       /* Half a count for the part of a count the boot clock has run. */
       cycles = (uint32_t)count * BOOT_TICK_CYCLES + BOOT_TICK_CYCLES / 2;
-      tickOffset = (uint32_t)count * 32 / 225 - call LocalTime.get();
       booted = TRUE;
     }
   }
@@ -181,7 +180,7 @@ implementation {
     store(cycles + ACTIVITY_LAP_CYCLES);
   }
 
-  async command uint32_t ActivityTime.cpuActiveMs() {
+  uint32_t activeMs() __attribute__((noinline)) {
     uint32_t c, m;
     atomic {
       m = ms;
@@ -199,10 +198,16 @@ implementation {
           c += ACTIVITY_LAP_CYCLES;
       }
     }
-    return m + c / ACTIVITY_CYCLES_PER_5MS * 5 + (c % ACTIVITY_CYCLES_PER_5MS) * 5 / ACTIVITY_CYCLES_PER_5MS;
+    /* 36864 cycles (9 x 4096) are 5 ms: whole units of 4096 cycles, x 5 / 9
+     * (at most 1 ms below the exact quotient, which stays in 32 bits). */
+    return m + ((c >> 12) * 5) / 9;
   }
 
-  async event void RadioActivity.changed(uint8_t state) {
+  async command uint32_t ActivityTime.cpuActiveMs() {
+    return activeMs();
+  }
+
+  void change(uint8_t state) __attribute__((noinline)) {
     atomic {
       uint32_t now = radioNow();
       if (radio == RADIO_ACTIVITY_RX)
@@ -214,12 +219,16 @@ implementation {
     }
   }
 
+  async event void RadioActivity.changed(uint8_t state) {
+    change(state);
+  }
+
   /* 1/1024 s to ms: x 125 / 128, in two parts to stay in 32 bits. */
   uint32_t toMs(uint32_t ticks) {
     return (ticks >> 7) * 125 + (((ticks & 127) * 125) >> 7);
   }
 
-  uint32_t radioMs(uint8_t state) {
+  uint32_t radioMs(uint8_t state) __attribute__((noinline)) {
     uint32_t ticks;
     atomic {
       ticks = state == RADIO_ACTIVITY_RX ? rxTicks : txTicks;
