@@ -18,7 +18,8 @@ PYTHON := .venv/bin/python
 SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
             apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter apps/tests/TestRadioControl
 MICA2_APPS := apps/Blink apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
-              apps/tests/TestEnergy apps/tests/TestRadioControl apps/tests/TestScheduler apps/tests/TestTimers
+              apps/tests/TestActivityTime apps/tests/TestEnergy apps/tests/TestRadioControl apps/tests/TestScheduler \
+              apps/tests/TestTimers
 # Every learner that fits a Mica2 (all but the centralized one), on Setting 2.
 MICA2_LEARNERS := il gr dr dvf optdrl fmq fmqb cql wolf
 HARNESS := platforms/mica2/simavr

@@ -1,0 +1,2 @@
+COMPONENT=TestActivityTimeAppC
+include ../../../support/make/Makerules
