@@ -43,6 +43,7 @@ typedef nx_struct lightgrid_status {
   nx_uint32_t radio_rx_ms;    /* receiving or listening */
   nx_uint16_t overruns;       /* iterations started while the last update was still running */
   nx_uint16_t lost;           /* acted, and the room's answer never came: update skipped */
+  nx_uint16_t span_max_ms;    /* the longest time from an iteration's start to its update done */
   nx_uint8_t state;           /* the light class the mote is in now */
   nx_uint8_t action;          /* the level it chose last */
   nx_uint8_t greedy;          /* its greedy action in `state` */

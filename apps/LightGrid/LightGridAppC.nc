@@ -5,7 +5,7 @@
  * counters reported over the serial port. */
 configuration LightGridAppC { }
 implementation {
-  components MainC, LightGridP as App, LedsC, RoomC, LearnerC, TrafficC, ActivityTimeC;
+  components MainC, LightGridP as App, LedsC, RoomC, LearnerC, TrafficC, ActivityTimeC, LocalTimeMilliC;
   components new TimerMilliC() as WatchTimer;
   components ActiveMessageC, SerialActiveMessageC;
   components new SerialAMSenderC(AM_LIGHTGRID_STATUS) as StatusSender;
@@ -24,6 +24,7 @@ implementation {
   App.ErrorSend -> ErrorSender;
   App.TrafficLog -> TrafficC;
   App.ActivityTime -> ActivityTimeC;
+  App.LocalTime -> LocalTimeMilliC;
   App.Leds -> LedsC;
 
 #ifdef LIGHTGRID_WITH_ROOM_NODE

@@ -23,6 +23,7 @@ module LightGridP @safe() {
     interface AMSend as ErrorSend;
     interface TrafficLog;
     interface ActivityTime;
+    interface LocalTime<TMilli>;
     interface Leds;
   }
 }
@@ -38,6 +39,9 @@ implementation {
   bool learning;              /* the learner is updating */
   bool startPending;          /* an iteration started while it was */
   uint8_t pendingState;
+  uint32_t startedAt;         /* when the iteration being worked on started */
+  uint32_t pendingAt;
+  uint16_t spanMax;           /* the longest start-to-learnt, in ms */
   bool heardRoom;             /* a start since the last Watch tick */
   bool last;                  /* the iteration in progress is the experiment's last */
   bool finished;
@@ -133,9 +137,10 @@ implementation {
     heardRoom = FALSE;
   }
 
-  void begin(uint8_t s) {
+  void begin(uint8_t s, uint32_t at) {
     uint8_t g;
     state = s;
+    startedAt = at;
     action = call Learner.choose(state);
     g = call Learner.greedy(state);
     if (g == greedy) {
@@ -165,9 +170,10 @@ implementation {
         overruns++;
       startPending = TRUE;
       pendingState = s;
+      pendingAt = call LocalTime.get();
       return;
     }
-    begin(s);
+    begin(s, call LocalTime.get());
   }
 
   event void Room.observed(uint32_t iteration, uint8_t s, int32_t reward, bool isLast) {
@@ -192,6 +198,9 @@ implementation {
 
   void iterationDone() {
     int32_t sum = rewardTotal + pendingReward;
+    uint32_t span = call LocalTime.get() - startedAt;
+    if (span > spanMax)
+      spanMax = span > 0xffff ? 0xffff : (uint16_t)span;
     /* Saturate: the sum of int32 rewards is kept as an int32. */
     if (pendingReward > 0 && sum < rewardTotal)
       sum = INT32_MAX;
@@ -212,7 +221,7 @@ implementation {
       sendStatus();
     if (startPending) {
       startPending = FALSE;
-      begin(pendingState);
+      begin(pendingState, pendingAt);
     }
   }
 
@@ -263,6 +272,7 @@ implementation {
     m->radio_rx_ms = call ActivityTime.radioRxMs();
     m->overruns = overruns;
     m->lost = lost;
+    m->span_max_ms = spanMax;
     m->state = state;
     m->action = action;
     m->greedy = call Learner.greedy(state);
