@@ -232,6 +232,12 @@ def cmd_bench(args):
             chip.bench(seconds=args.seconds or 20)
         except chip.ChipError as e:
             fail(str(e))
+    if args.case in ("all", "testbed"):
+        from drl import chip, testbed
+        try:
+            testbed.bench(iterations=args.iterations or 120)
+        except (chip.ChipError, testbed.TestbedError) as e:
+            fail(str(e))
 
 
 def non_negative_float(text):
@@ -392,11 +398,15 @@ def parser():
     c.set_defaults(func=cmd_chip)
 
     b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes; "
-                                     "chip: simulated seconds per wall second of mica2-net")
-    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip"), default="all")
+                                     "chip: simulated seconds per wall second of mica2-net; testbed: every learner on six "
+                                     "simulated Mica2s (sizes, stack, cycles, bytes, duty, period)")
+    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip", "testbed"),
+                   default="all")
     b.add_argument("--seconds", type=positive(int), default=None,
                    help="simulated seconds per run (default 3600; chip: 20)")
     b.add_argument("--repeat", type=positive(int), default=5, help="runs per case (median shown)")
+    b.add_argument("--iterations", type=positive(int), default=None,
+                   help="testbed: iterations per learner and setting on the six simulated Mica2s (default 120)")
     b.set_defaults(func=cmd_bench)
 
     d = sub.add_parser("dump", help="decode a serial capture (TEP 113 frames) to CSV or JSON")

@@ -142,3 +142,86 @@ def run_sim(sim_dir, motes, seconds, seed=1, boot_spread=0.05, channel="ideal"):
         out = _collect(tmp, motes)
     out["sim"] = res
     return out
+
+
+def period_ms(learner, setting):
+    """LIGHTGRID_PERIOD_MS of a Mica2 testbed build (binary ms), as the
+    preprocessor works it out from LightGridPeriod.h and the learner's
+    LearnerConfig.h."""
+    gen = os.path.join(experiment.APP_DIR, "build", "%s-%s-node" % (learner, experiment.setting_label(str(setting))),
+                       "gen")
+    if not os.path.isdir(gen):
+        raise TestbedError("no generated headers in %s: build the mote image first" % gen)
+    inc = [os.path.join(paths.ROOT, "lib", "drl", learner), os.path.join(paths.ROOT, "lib", "drl"),
+           os.path.join(paths.ROOT, "lib", "drl", "ve"), os.path.join(paths.ROOT, "lib", "lightgrid"),
+           experiment.APP_DIR, gen]
+    cmd = ["avr-gcc", "-mmcu=atmega128", "-E", "-P", "-x", "c", "-DLIGHTGRID_RADIO_ROOM",
+           "-include", "LightGridPeriod.h"] + ["-I" + d for d in inc] + ["-"]
+    done = subprocess.run(cmd, input="lightgrid_period = LIGHTGRID_PERIOD_MS;\n", capture_output=True, text=True)
+    line = [l for l in done.stdout.splitlines() if l.startswith("lightgrid_period =")]
+    if done.returncode != 0 or not line:
+        raise TestbedError("cannot work out LIGHTGRID_PERIOD_MS for %s on setting %s: %s"
+                           % (learner, setting, done.stderr.strip()))
+    expr = line[0].split("=", 1)[1].rstrip(";").replace("UL", "").replace("U", "")
+    if not all(c in "0123456789+-*/() " for c in expr):
+        raise TestbedError("LIGHTGRID_PERIOD_MS is not a plain expression: %s" % expr)
+    return int(eval(expr))
+
+
+def measure(learner, setting, iterations=120, seed=1, skip=4):
+    """One learner's figures on a simulated six-mote testbed: sizes, stack,
+    CPU cycles per iteration by class of code (median and max over every
+    mote's iterations), radio bytes per iteration, duty cycle, and the
+    longest start-to-learnt span any mote measured (the period the learner
+    needs, room phase included)."""
+    import numpy as np
+    room_image, mote_image = build_mica2(learner, setting, iterations, seed=seed)
+    period = period_ms(learner, setting)
+    seconds = 1.0 + period / 1024.0 * (iterations + 4)
+    run = run_chip(room_image, mote_image, 5, seconds, seed=seed,
+                   profile={m: chip.DEFAULT_CLASSES for m in range(1, 6)})
+    motes = [m for m in run["chip"]["per_mote"] if m["id"] != 0]
+    per_it = [chip.iterations(m["profile"], period, skip=skip) for m in motes]
+    names = per_it[0]["classes"]
+    cycles = np.concatenate([p["cycles"] for p in per_it])
+
+    def col(name):
+        return cycles[:, names.index(name)]
+    finals = [r["final"] for r in run["motes"].values()]
+    learnt = min(f["iteration"] for f in finals)
+    rom, ram = chip.image_sizes(mote_image)
+    room_rom, room_ram = chip.image_sizes(room_image)
+    return {
+        "rom_bytes": rom, "ram_bytes": ram, "room_rom_bytes": room_rom, "room_ram_bytes": room_ram,
+        "stack_max_bytes": max(m["stack_max_bytes"] for m in motes),
+        "learner_cycles_median": float(np.median(col("learner"))),
+        "learner_cycles_max": int(col("learner").max()),
+        "radio_cycles_median": float(np.median(col("radio"))),
+        "radio_cycles_max": int(col("radio").max()),
+        "active_cycles_median": float(np.median(cycles.sum(axis=1))),
+        "radio_tx_bytes_per_iteration": sum(m["tx_bytes"] for m in motes) / len(motes) / max(learnt, 1),
+        "cpu_duty_cycle": float(np.mean([m["cpu_active_cycles"] / m["cycles"] for m in motes])),
+        "period_ms": period,
+        "span_max_ms": max(f["span_max_ms"] for f in finals),
+        "iterations_measured": int(len(cycles)),
+        "iterations_learnt_min": learnt,
+        "lost": sum(f["lost"] for f in finals),
+        "missing": sum(t["missing"] for t in run["room"]["motes"].values()),
+    }
+
+
+LEARNERS = ("il", "gr", "dr", "dvf", "optdrl", "fmq", "fmqb", "cql", "wolf")
+
+
+def bench(learners=LEARNERS, settings=(2, 4), iterations=120, out=print):
+    """`name: value` lines of measure() for every learner that fits a Mica2."""
+    for setting in settings:
+        for learner in learners:
+            f = measure(learner, setting, iterations)
+            for key, value in f.items():
+                fmt = "%.4f" if isinstance(value, float) and key == "cpu_duty_cycle" else \
+                      "%.1f" if isinstance(value, float) else "%d"
+                out(("mica2_%s_setting%s_%s: " + fmt) % (learner, setting, key, value))
+    out("figures: six Mica2 chips on mica2-net (room node + 5 motes), %d iterations of each setting, "
+        "deterministic room; cycles per iteration by source (lib/drl = learner, chips/cc1000 and "
+        "AM layers = radio), medians and maxima over every mote's iterations after the first 4" % iterations)
