@@ -15,9 +15,9 @@ $(error unknown target '$(firstword $(UNKNOWN_GOALS))' (targets: $(KNOWN_GOALS))
 endif
 
 PYTHON := .venv/bin/python
-SIM_APPS := apps/LightGrid apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
+SIM_APPS := apps/LightGrid apps/tests/TestLearnerReplay apps/tests/RadioCounter apps/tests/SerialEcho apps/tests/TestAM apps/tests/TestEnergy \
             apps/tests/TestScheduler apps/tests/TestTimers apps/tests/SerialCounter apps/tests/TestRadioControl
-MICA2_APPS := apps/Blink apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
+MICA2_APPS := apps/Blink apps/tests/TestLearnerReplay apps/tests/RadioCounter apps/tests/SerialCounter apps/tests/SerialEcho apps/tests/TestAM \
               apps/tests/TestActivityTime apps/tests/TestEnergy apps/tests/TestRadioControl apps/tests/TestScheduler \
               apps/tests/TestTimers
 # Every learner that fits a Mica2 (all but the centralized one), on Setting 2.
