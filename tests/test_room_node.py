@@ -63,3 +63,15 @@ def test_room_node_learns_as_the_builtin_room(learner, environment):
         assert node["motes"][m]["room_traffic"]["act"]["sent"] == ITERATIONS + tally["duplicates"] + tally["asked"]
         # The learner's own messages are those of the built-in room's run.
         assert node["motes"][m]["traffic"] == builtin[m]["traffic"]
+
+
+@pytest.mark.parametrize("learner", ["dr", "dvf", "cql"])
+def test_the_builtin_room_resynchronises_motes_booted_a_second_apart(learner):
+    # With motes pacing themselves, a boot spread of 1 s cost DR and DVF 20 %
+    # of their acts and CQL 60 % (measured before the beacon): their timers
+    # drifted out of the room's deadline. Following the room's starts, none.
+    res = simrun.batch(experiment.build(learner, "2"), setting=experiment.setting_file("2"),
+                       iterations=500, seed=3, channel="ideal", boot_spread=1.0)
+    assert int(res["iterations"]) == 500
+    assert int(res["missing_acts"]) == 0
+    assert int(res["idle_beacons"]) == 0
