@@ -298,3 +298,33 @@ void cc_finish(struct cc1000 *cc, uint64_t now)
 	account(cc, now);
 	cc->stopped = 1;
 }
+
+void cc_mcu_reset(struct cc1000 *cc)
+{
+	if (cc->bus == CC_BUS_READ)
+		drive_pdata(cc, -1);
+	cc->bus = CC_BUS_IDLE;
+	cc->nbits = 0;
+	cc->shift = 0;
+	cc->pins = 0;	/* PORTD after the reset */
+}
+
+void cc_power_loss(struct cc1000 *cc, uint64_t now)
+{
+	int old = cc->mode;
+	if (cc->stopped)
+		return;
+	account(cc, now);
+	cc_mcu_reset(cc);
+	memset(cc->reg, 0, sizeof(cc->reg));
+	cc->reg[CC_MAIN] = MAIN_AT_POWER_ON;
+	cc->calibrating = 0;
+	cc->calibrated[0] = cc->calibrated[1] = 0;
+	cc->mode = cc_mode_of(cc->reg[CC_MAIN]);
+	cc->pa_since = now;
+	if (cc->mode != old && cc->hooks.mode_changed)
+		cc->hooks.mode_changed(cc->hooks.ctx, old, cc->mode, now);
+	update_lock(cc);
+	if (cc->hooks.config_changed)
+		cc->hooks.config_changed(cc->hooks.ctx, CC_MAIN, now);
+}

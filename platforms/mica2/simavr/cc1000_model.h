@@ -141,6 +141,17 @@ void cc_port_d(struct cc1000 *cc, uint8_t portd, uint64_t now);
 void cc_calibration_done(struct cc1000 *cc, uint64_t now);
 /* Closes the mode accounting at `now` (end of run, or the mote stopped). */
 void cc_finish(struct cc1000 *cc, uint64_t now);
+/* The MCU was reset (its reset pin, not the supply): its pins are inputs
+ * and PORTD reads 0, so a bus transfer in progress is abandoned and PDATA
+ * released. The CC1000 itself is not reset: on the Mica2 it has no reset
+ * line from the MCU's reset and stays powered, so its registers, mode,
+ * calibration and lock stay as they were (the firmware's boot resets and
+ * programs it again). */
+void cc_mcu_reset(struct cc1000 *cc);
+/* The supply went off at `now` (the mote powered off): the chip is as at
+ * power-on, MAIN 0x3E (power down), the other registers 0, uncalibrated,
+ * no lock. Its counters stay. */
+void cc_power_loss(struct cc1000 *cc, uint64_t now);
 
 int cc_mode_of(uint8_t main);
 /* RX channel and TX centre frequency in Hz from the current registers and

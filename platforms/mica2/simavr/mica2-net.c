@@ -5,9 +5,11 @@
  * (channel.c).
  *
  *   mica2-net --mote ID[-ID]=IMAGE ... --seconds S [--topology F] [--loss P]
- *             [--seed N] [--boot-spread S] [--serial-dir D] [--spi-trace F]
- *             [--reg-trace F] [--led-trace F] [--profile ID[-ID]=MAP ...
- *             [--profile-dir D [--profile-every MS]]] [--json]
+ *             [--seed N] [--boot-spread S] [--boot ID=S ...] [--reboot ID@S ...]
+ *             [--off ID@S1-S2 ...] [--serial-dir D]
+ *             [--spi-trace F] [--reg-trace F] [--led-trace F]
+ *             [--profile ID[-ID]=MAP ... [--profile-dir D [--profile-every MS]]]
+ *             [--json]
  *
  * Each mote gets its node id patched into the flash image of .data before it
  * starts (the initial values of TOS_NODE_ID and ActiveMessageAddressC__addr,
@@ -72,6 +74,36 @@
  * mote's boot, the last ends with it. run_loop is made twice, so motes
  * without a map run as before; a profiled mote costs about 12 % more host
  * instructions.
+ *
+ * Boots (--boot, --reboot, --off). A mote is held in reset until its boot
+ * time: 0, --boot-spread's draw, or --boot ID=S (which leaves the other
+ * motes' draws as they were); its clock is the network's, and its counts
+ * start there. --reboot ID@S resets its MCU at S as its reset pin would
+ * (reset_mcu): simavr's avr_reset gives the I/O registers, SP, SREG, PC,
+ * interrupts and peripherals their reset state and keeps the RAM, as the
+ * chip does; the firmware's start-up code then copies .data from flash,
+ * where the node id patch stays, and clears .bss. The reset is immediate:
+ * the start-up delay the low fuse's CKSEL/SUT bits add after a reset (the
+ * Mica2's install leaves that fuse as it is) is not modelled, nor at
+ * --boot. On the Mica2 the CC1000 is not on the MCU's reset and stays
+ * powered, so it is not reset: its registers, mode, calibration and byte
+ * clock go on (an RX or TX mode keeps clocking bytes into an SPI that is
+ * now off), and the firmware's boot resets and programs it again, the
+ * same register writes at the same times as at its first boot. (simavr's
+ * port IRQs pass a write on only when the value changes, and avr_reset
+ * zeroes the port registers without them: the harness tells them, or the
+ * boot's first write to the CC1000 would go unseen.) The RAM is not
+ * painted again: the painted bytes and the
+ * lowest SP measure the deepest stack of the whole run, and the check of
+ * the painted byte at _end stays armed, as the start-up code writes only
+ * .data and .bss, below it. --off ID@S1-S2 powers the mote off at S1: the
+ * MCU stops, the CC1000 loses its state (power-down, registers at their
+ * power-on values), the LEDs go dark; at S2 all of SRAM is painted again
+ * (its contents are lost; the deepest stack so far is kept) and the MCU
+ * boots afresh. Times must fall inside the run and after the mote's boot,
+ * a reboot not while it is off; a mote stopped by a crash is not revived.
+ * Each mote reports `boots` and `boot_cycles` (the cycle each began), and
+ * with --off `cpu_off_cycles` (the duty cycle is of the time powered).
  *
  * Output: `name: value` lines, the run's first, then `mote ID NAME: VALUE`
  * per mote (or one JSON document with --json). A mote whose firmware
@@ -168,6 +200,16 @@ struct mote {
 	char stop_reason[160];
 	int failing;			/* set from a callback: stop after this instruction */
 	uint64_t boot_cycle;		/* the mote is off (held in reset) until then */
+	const char *boot_text;		/* --boot ID=S for this mote, or NULL */
+
+	/* reboots and power cycles (--reboot, --off), in time order */
+	struct mote_event *events;
+	int nevents, next_event;
+	int powered;			/* 0 while --off holds it powered down */
+	uint64_t off_since, off_cycles;
+	int had_off;
+	uint64_t *boots_at;		/* the cycle of each boot, the first one's too */
+	int boots;
 
 	/* CPU */
 	uint64_t sleep_cycles[MICA2_SLEEP_MODES];
@@ -185,7 +227,9 @@ struct mote {
 	/* radio */
 	struct cc1000 cc;
 	avr_irq_t *spi_in, *pa6, *pd7, *adc0;
+	avr_irq_t *porta_irq, *ddra_irq, *portd_irq;	/* the port registers' IRQs */
 	uint8_t spi_written, spi_received;
+	uint64_t next_tick;		/* the CC1000's next byte clock, in RX and TX */
 	avr_io_read_t spdr_read;
 	void *spdr_read_param;
 	avr_io_write_t spdr_write;
@@ -195,8 +239,17 @@ struct mote {
 	uint16_t lowest_sp;
 	uint16_t sp_low;		/* a new lowest SP (SP_NONE: none) ... */
 	int sp_low_held;		/* ... held since, in instructions */
+	unsigned stack_max_before;	/* the deepest stack before a power cycle repainted */
 
 	struct profile *prof;		/* --profile: NULL when not profiled */
+};
+
+/* A reset (--reboot) or a power cycle (--off S1-S2: off at S1, on at S2). */
+enum { EV_REBOOT, EV_OFF, EV_ON };
+struct mote_event {
+	uint64_t cycle;
+	int kind;
+	const char *opt, *text;		/* the option, for its errors */
 };
 
 /* A class map (--profile): one class per flash word, 0 for "inherit". */
@@ -236,6 +289,7 @@ static struct {
 	int nmaps;
 	uint64_t profile_every_ms;	/* --profile-every, binary ms */
 	uint64_t profile_window;	/* the same in cycles */
+	double boot_spread;
 } net;
 
 /* ---- errors ---------------------------------------------------------------- */
@@ -277,6 +331,14 @@ static void help(void)
 	       "                      (default 1)\n"
 	       "  --boot-spread S     each mote boots at a random time in [0, S) seconds (default 0:\n"
 	       "                      all at once); its counts start there\n"
+	       "  --boot ID=S         mote ID is held in reset until S seconds instead (the other\n"
+	       "                      motes keep their draws); repeat for more motes\n"
+	       "  --reboot ID@S       reset mote ID's MCU at S seconds as its reset pin does: RAM kept,\n"
+	       "                      registers and peripherals to their reset state, the firmware\n"
+	       "                      starts again; its CC1000, not on the reset, keeps its state;\n"
+	       "                      repeatable, several per mote; `boots` counts them\n"
+	       "  --off ID@S1-S2      mote ID powered off from S1 to S2 seconds (MCU and CC1000 lose\n"
+	       "                      their state), booting afresh at S2\n"
 	       "  --serial-dir D      write each mote's UART0 bytes to D/mote-ID.bin\n"
 	       "  --spi-trace F       write every TX burst as `tx: ID CYCLE HEXBYTES` (the bytes\n"
 	       "                      each firmware put on the air; CYCLE: the burst's start;\n"
@@ -911,6 +973,7 @@ static void hook_mode(void *ctx, int old_mode, int new_mode, uint64_t at)
 			return;
 		}
 		/* The byte clock starts with the mode. */
+		mo->next_tick = mo->avr->cycle + CH_BYTE_CYCLES;
 		avr_cycle_timer_register(mo->avr, CH_BYTE_CYCLES, byte_tick, mo);
 	} else {
 		avr_cycle_timer_cancel(mo->avr, byte_tick, mo);
@@ -966,7 +1029,7 @@ static avr_cycle_count_t byte_tick(avr_t *avr, avr_cycle_count_t when, void *par
 	 * (when SPE and SPIE are set). */
 	avr_raise_irq(mo->spi_in, in);
 	if (mo->cc.mode == CC_MODE_RX || mo->cc.mode == CC_MODE_TX)
-		return when + CH_BYTE_CYCLES;
+		return mo->next_tick = when + CH_BYTE_CYCLES;
 	return 0;
 }
 
@@ -1031,6 +1094,21 @@ static void adc_started(struct avr_irq_t *irq, uint32_t value, void *param)
 
 /* ---- set-up ------------------------------------------------------------------- */
 
+static void out_of_memory(void)
+{
+	fprintf(stderr, "%s: out of memory\n", prog);
+	exit(1);
+}
+
+static void record_boot(struct mote *mo, uint64_t at)
+{
+	uint64_t *b = realloc(mo->boots_at, sizeof(*b) * (size_t)(mo->boots + 1));
+	if (!b)
+		out_of_memory();
+	b[mo->boots++] = at;
+	mo->boots_at = b;
+}
+
 static void patch_id(struct image *im, int32_t at, uint16_t id)
 {
 	if (at < 0)
@@ -1086,12 +1164,12 @@ static void setup_mote(struct mote *mo, const char *serial_dir)
 
 	avr_ioctl(avr, AVR_IOCTL_UART_SET_FLAGS('0'), &uart_flags);
 	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), uart_out, mo);
-	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_REG_PORT),
-				porta_written, mo);
-	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_DIRECTION_ALL),
-				ddra_written, mo);
-	avr_irq_register_notify(avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_REG_PORT),
-				portd_written, mo);
+	mo->porta_irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_REG_PORT);
+	mo->ddra_irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_DIRECTION_ALL);
+	mo->portd_irq = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_REG_PORT);
+	avr_irq_register_notify(mo->porta_irq, porta_written, mo);
+	avr_irq_register_notify(mo->ddra_irq, ddra_written, mo);
+	avr_irq_register_notify(mo->portd_irq, portd_written, mo);
 	mo->pa6 = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('A'), IOPORT_IRQ_PIN6);
 	mo->pd7 = avr_io_getirq(avr, AVR_IOCTL_IOPORT_GETIRQ('D'), IOPORT_IRQ_PIN7);
 	/* simavr 1.6 names the mega128's only SPI 0, later versions '0' */
@@ -1122,6 +1200,8 @@ static void setup_mote(struct mote *mo, const char *serial_dir)
 
 	if (serial_dir)
 		mo->serial = open_serial(serial_dir, mo->id);
+	mo->powered = 1;
+	record_boot(mo, mo->boot_cycle);
 }
 
 /* ---- running --------------------------------------------------------------- */
@@ -1290,12 +1370,121 @@ static void finish_mote(struct mote *mo)
 		profile_close(mo);
 }
 
+/* The deepest stack since RAM was last painted (before the boot, and at
+ * each power-on), or before. */
 static unsigned stack_max(const struct mote *mo)
 {
-	unsigned a = mo->image->static_end;
+	unsigned a = mo->image->static_end, n;
 	while (a <= RAMEND && mo->avr->data[a] == STACK_PAINT)
 		a++;
-	return a > RAMEND ? 0 : RAMEND - a + 1;
+	n = a > RAMEND ? 0 : RAMEND - a + 1;
+	return n > mo->stack_max_before ? n : mo->stack_max_before;
+}
+
+/* ---- reboots and power cycles (--reboot, --off) --------------------------- */
+
+/* The MCU's reset, as its reset pin gives it, at the mote's current cycle:
+ * simavr's avr_reset puts the registers of the I/O space, SP, SREG, the
+ * PC, the interrupts and the peripherals in their reset state and drops
+ * every cycle timer; it leaves the RAM (and r0-r31) as they were, as the
+ * chip does. The firmware's start-up code then sets SP, copies .data from
+ * flash (where the node id patch stays) and clears .bss. The RAM is not
+ * painted again: the stack's paint and the lowest SP go on measuring the
+ * deepest stack of the whole run, and the check of the painted byte at
+ * _end stays armed (the start-up code writes only .data and .bss, below
+ * it). What the harness keeps of the chip's pins is reset with it (LEDs
+ * dark, SPDR 0, the CC1000's bus idle); the CC1000 keeps its state and
+ * its clocks (the byte clock in RX and TX, a calibration under way), which
+ * the reset dropped with the other timers: they are registered again. */
+static void reset_mcu(struct mote *mo)
+{
+	avr_t *avr = mo->avr;
+	uint64_t now = avr->cycle;
+	avr_reset(avr);
+	avr->cycle = now;		/* (1.6 keeps it; later versions set it to 0) */
+	mica2_reset_as_the_chip(avr);
+	/* simavr's port IRQs pass on a write only when the value changes, and
+	 * its reset zeroes the registers without them: told here, or a first
+	 * write of the value from before the reset would go unseen (the
+	 * CC1000 missed the boot's first MAIN write so). The CC1000's bus is
+	 * made idle after, as the pins' drop to 0 is no transfer. */
+	avr_raise_irq(mo->porta_irq, 0);
+	avr_raise_irq(mo->ddra_irq, 0);
+	avr_raise_irq(mo->portd_irq, 0);
+	mo->porta = mo->ddra = 0;
+	led_update(mo);
+	mo->spi_written = mo->spi_received = 0;
+	mo->sp_low = SP_NONE;
+	mo->sp_low_held = 0;
+	if (mo->prof) {
+		mo->prof->cur = mo->prof->map->start;
+		mo->prof->depth = 0;
+		mo->prof->sleep_len = 0;
+	}
+	cc_mcu_reset(&mo->cc);
+	drive_input(mo, 'D', 1 << 7, -1, mo->pd7);
+	drive_input(mo, 'A', 1 << 6, mo->cc.lock, mo->pa6);
+	if (mo->cc.mode == CC_MODE_RX || mo->cc.mode == CC_MODE_TX)
+		avr_cycle_timer_register(avr, mo->next_tick > now ? mo->next_tick - now : 0, byte_tick, mo);
+	if (mo->cc.calibrating)
+		avr_cycle_timer_register(avr, mo->cc.cal_done_at > now ? mo->cc.cal_done_at - now : 0,
+					 calibration_done, mo);
+	record_boot(mo, now);
+}
+
+/* --off S1-S2 begins: the MCU stops where it is, the CC1000 loses its
+ * supply (power-down, its registers at their power-on values), the LEDs go
+ * dark. */
+static void power_off(struct mote *mo)
+{
+	uint64_t now = mo->avr->cycle;
+	cc_power_loss(&mo->cc, now);
+	mo->porta = mo->ddra = 0;
+	led_update(mo);
+	mo->powered = 0;
+	mo->off_since = now;
+	mo->had_off = 1;
+}
+
+/* ... and ends at cycle `at`: SRAM lost its contents, so all of it is
+ * painted again (the deepest stack so far is kept), and the MCU boots
+ * afresh from its reset state. The time off counts as off_cycles, and in a
+ * profile as sleep. */
+static void power_on(struct mote *mo, uint64_t at)
+{
+	avr_t *avr = mo->avr;
+	mo->stack_max_before = stack_max(mo);
+	mo->off_cycles += at - mo->off_since;
+	if (mo->prof)
+		profile_charge(mo, 0, mo->off_since, at);
+	for (unsigned a = 0x100; a <= RAMEND; a++)
+		avr->data[a] = STACK_PAINT;
+	avr->cycle = at;
+	mo->powered = 1;
+	reset_mcu(mo);
+}
+
+/* The events of mote mo due by cycle B, each once the mote has run to it. */
+static void run_events(struct mote *mo, uint64_t B)
+{
+	while (mo->next_event < mo->nevents && mo->events[mo->next_event].cycle <= B) {
+		const struct mote_event *ev = &mo->events[mo->next_event++];
+		if (mo->powered)
+			run_to(mo, ev->cycle);
+		if (mo->state != MOTE_RUNNING)
+			continue;	/* a stopped mote stays stopped */
+		switch (ev->kind) {
+		case EV_REBOOT:
+			reset_mcu(mo);
+			break;
+		case EV_OFF:
+			power_off(mo);
+			break;
+		default:
+			power_on(mo, ev->cycle);
+			break;
+		}
+	}
 }
 
 /* ---- output -------------------------------------------------------------- */
@@ -1388,7 +1577,7 @@ static void report_mote(const struct mote *mo)
 {
 	const struct ch_stats *st = ch_stats(net.ch, mo->index);
 	const struct cc1000 *cc = &mo->cc;
-	uint64_t total = mo->end_cycle - mo->boot_cycle, asleep = 0;
+	uint64_t total = mo->end_cycle - mo->boot_cycle, asleep = 0, powered;
 	char name[64], regs[CC_NREGS * 6 + 1], *p = regs;
 
 	out_u64("id", mo->id);
@@ -1402,19 +1591,33 @@ static void report_mote(const struct mote *mo)
 		out_str("stop_reason", mo->stop_reason);
 	}
 	out_u64("boot_cycle", mo->boot_cycle);
+	out_u64("boots", (uint64_t)mo->boots);
+	{
+		char *list = malloc((size_t)mo->boots * 21 + 1), *q = list;
+		if (!list)
+			out_of_memory();
+		*q = 0;
+		for (int b = 0; b < mo->boots; b++)
+			q += sprintf(q, "%s%" PRIu64, b ? " " : "", mo->boots_at[b]);
+		out_str("boot_cycles", list);
+		free(list);
+	}
 	out_u64("cycles", total);
 	for (int i = 0; i < MICA2_SLEEP_MODES; i++)
 		asleep += mo->sleep_cycles[i];
-	if (asleep > total)
-		asleep = total;
-	out_u64("cpu_active_cycles", total - asleep);
+	powered = total - (mo->off_cycles < total ? mo->off_cycles : total);
+	if (asleep > powered)
+		asleep = powered;
+	out_u64("cpu_active_cycles", powered - asleep);
 	for (int i = 0; i < MICA2_SLEEP_MODES; i++) {
 		if ((i == 4 || i == 5) && !mo->sleep_cycles[i])
 			continue;
 		snprintf(name, sizeof(name), "cpu_%s_cycles", mica2_sleep_names[i]);
 		out_u64(name, mo->sleep_cycles[i]);
 	}
-	out_double("cpu_duty_cycle", total ? (double)(total - asleep) / (double)total : 0.0, 6);
+	if (mo->had_off)
+		out_u64("cpu_off_cycles", mo->off_cycles);
+	out_double("cpu_duty_cycle", powered ? (double)(powered - asleep) / (double)powered : 0.0, 6);
 	if (mo->prof) {
 		const struct profile_map *m = mo->prof->map;
 		char classes[PROFILE_MAX_CLASSES * PROFILE_NAME_MAX + 1], *q = classes;
@@ -1621,6 +1824,155 @@ static unsigned load_topology(const char *path)
 	return first_loss;
 }
 
+/* ---- --boot, --reboot, --off ------------------------------------------ */
+
+/* The options' values, in order, for after the motes are known. */
+struct optlist {
+	const char **v;
+	int n;
+};
+
+static void optlist_add(struct optlist *l, const char *v)
+{
+	const char **p = realloc(l->v, sizeof(*p) * (size_t)(l->n + 1));
+	if (!p)
+		out_of_memory();
+	p[l->n++] = v;
+	l->v = p;
+}
+
+/* "S" of an option's value (text of length len) as a time: a number of
+ * seconds, 0 or more. */
+static double parse_time(const char *opt, const char *value, const char *text, size_t len)
+{
+	char buf[64], *end;
+	double v;
+	if (len == 0 || len >= sizeof(buf))
+		usage_error("%s %s: '%.*s' is not a time in seconds", opt, value, (int)len, text);
+	memcpy(buf, text, len);
+	buf[len] = 0;
+	errno = 0;
+	v = strtod(buf, &end);
+	if (errno || end == buf || *end || !isfinite(v) || buf[0] == '-' || buf[0] == '+' || buf[0] == ' ')
+		usage_error("%s %s: '%s' is not a time in seconds", opt, value, buf);
+	return v;
+}
+
+static struct mote *option_mote(const char *opt, const char *value, unsigned id)
+{
+	int m = mote_index_of(id);
+	if (m < 0)
+		input_error("%s %s: mote %u has no --mote", opt, value, id);
+	return &net.motes[m];
+}
+
+/* A time of the run as a cycle: from 0 to before its end. */
+static uint64_t run_cycle(const char *opt, const char *value, double t, double seconds)
+{
+	uint64_t c = (uint64_t)llround(t * (double)CPU_HZ);
+	if (t >= seconds || c >= net.limit)
+		input_error("%s %s: %g s is outside the run (0 to %g s)", opt, value, t, seconds);
+	return c;
+}
+
+/* --boot ID=SECONDS: the mote's boot time, instead of --boot-spread's. */
+static void parse_boot(const char *v, double seconds)
+{
+	const char *eq = strchr(v, '=');
+	struct mote *mo;
+	if (!eq)
+		usage_error("--boot needs ID=SECONDS, not '%s'", v);
+	mo = option_mote("--boot", v, parse_id("--boot", v, (size_t)(eq - v), v));
+	if (mo->boot_text)
+		input_error("--boot %s: mote %u already boots at --boot %s", v, mo->id, mo->boot_text);
+	mo->boot_text = v;
+	mo->boot_cycle = run_cycle("--boot", v, parse_time("--boot", v, eq + 1, strlen(eq + 1)), seconds);
+}
+
+static void add_event(struct mote *mo, uint64_t cycle, int kind, const char *opt, const char *text)
+{
+	struct mote_event *e = realloc(mo->events, sizeof(*e) * (size_t)(mo->nevents + 1));
+	if (!e)
+		out_of_memory();
+	e[mo->nevents].cycle = cycle;
+	e[mo->nevents].kind = kind;
+	e[mo->nevents].opt = opt;
+	e[mo->nevents].text = text;
+	mo->nevents++;
+	mo->events = e;
+}
+
+/* --reboot ID@SECONDS */
+static void parse_reboot(const char *v, double seconds)
+{
+	const char *at = strchr(v, '@');
+	struct mote *mo;
+	if (!at)
+		usage_error("--reboot needs ID@SECONDS, not '%s'", v);
+	mo = option_mote("--reboot", v, parse_id("--reboot", v, (size_t)(at - v), v));
+	add_event(mo, run_cycle("--reboot", v, parse_time("--reboot", v, at + 1, strlen(at + 1)), seconds),
+		  EV_REBOOT, "--reboot", v);
+}
+
+/* --off ID@S1-S2 */
+static void parse_off(const char *v, double seconds)
+{
+	const char *at = strchr(v, '@'), *dash;
+	struct mote *mo;
+	double t1, t2;
+	if (!at)
+		usage_error("--off needs ID@S1-S2, not '%s'", v);
+	/* the dash between two times (a time has no sign of its own) */
+	dash = strchr(at + 1, '-');
+	while (dash && (dash[-1] == 'e' || dash[-1] == 'E'))
+		dash = strchr(dash + 1, '-');
+	if (!dash)
+		usage_error("--off needs ID@S1-S2, not '%s'", v);
+	mo = option_mote("--off", v, parse_id("--off", v, (size_t)(at - v), v));
+	t1 = parse_time("--off", v, at + 1, (size_t)(dash - at - 1));
+	t2 = parse_time("--off", v, dash + 1, strlen(dash + 1));
+	if (t2 <= t1)
+		input_error("--off %s: the mote must come on (%g s) after it goes off (%g s)", v, t2, t1);
+	add_event(mo, run_cycle("--off", v, t1, seconds), EV_OFF, "--off", v);
+	add_event(mo, run_cycle("--off", v, t2, seconds), EV_ON, "--off", v);
+}
+
+static int by_cycle(const void *a, const void *b)
+{
+	const struct mote_event *x = a, *y = b;
+	if (x->cycle != y->cycle)
+		return x->cycle < y->cycle ? -1 : 1;
+	return x->kind == EV_ON ? -1 : y->kind == EV_ON ? 1 : 0;	/* reported below */
+}
+
+/* A mote's events in time order, each after its boot, none while it is off
+ * or at the same time as another. */
+static void check_events(struct mote *mo)
+{
+	int powered = 1;
+	uint64_t last = mo->boot_cycle;
+	const struct mote_event *prev = NULL;
+	qsort(mo->events, (size_t)mo->nevents, sizeof(*mo->events), by_cycle);
+	for (int k = 0; k < mo->nevents; k++) {
+		const struct mote_event *e = &mo->events[k];
+		if (e->cycle <= last) {
+			if (!prev)
+				input_error("%s %s: mote %u boots at %.6f s%s; this comes before or at its boot", e->opt,
+					    e->text, mo->id, (double)mo->boot_cycle / CPU_HZ,
+					    mo->boot_text ? " (its --boot)" :
+					    net.boot_spread > 0.0 ? " (--boot-spread's draw)" : "");
+			input_error("%s %s and %s %s: mote %u at the same time", prev->opt, prev->text, e->opt,
+				    e->text, mo->id);
+		}
+		if (!powered && e->kind != EV_ON)
+			input_error("%s %s: mote %u is off then (%s %s)", e->opt, e->text, mo->id, prev->opt,
+				    prev->text);
+		powered = e->kind != EV_OFF;
+		last = e->cycle;
+		prev = e;
+	}
+}
+
 static int by_id(const void *a, const void *b)
 {
 	const struct mote *x = a, *y = b;
@@ -1656,6 +2008,7 @@ int main(int argc, char **argv)
 	FILE *trace = NULL;
 	uint16_t ids[MAX_MOTES];
 	double start;
+	struct optlist boots = { 0 }, reboots = { 0 }, offs = { 0 };
 
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = NULL;
@@ -1679,7 +2032,8 @@ int main(int argc, char **argv)
 		    strcmp(a, "--spi-trace") != 0 && strcmp(a, "--reg-trace") != 0 &&
 		    strcmp(a, "--led-trace") != 0 && strcmp(a, "--profile") != 0 &&
 		    strcmp(a, "--profile-dir") != 0 && strcmp(a, "--profile-every") != 0 &&
-		    strcmp(a, "--boot-spread") != 0)
+		    strcmp(a, "--boot-spread") != 0 && strcmp(a, "--boot") != 0 && strcmp(a, "--reboot") != 0 &&
+		    strcmp(a, "--off") != 0)
 			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
 		if (i + 1 >= argc)
 			usage_error("option %s needs a value", a);
@@ -1712,6 +2066,12 @@ int main(int argc, char **argv)
 			boot_spread = parse_real(a, v);
 			if (boot_spread < 0.0 || boot_spread > 1e6)
 				usage_error("--boot-spread %s must be 0 or more seconds", v);
+		} else if (strcmp(a, "--boot") == 0) {
+			optlist_add(&boots, v);
+		} else if (strcmp(a, "--reboot") == 0) {
+			optlist_add(&reboots, v);
+		} else if (strcmp(a, "--off") == 0) {
+			optlist_add(&offs, v);
 		} else if (strcmp(a, "--serial-dir") == 0) {
 			serial_dir = v;
 		} else if (strcmp(a, "--spi-trace") == 0) {
@@ -1785,6 +2145,17 @@ int main(int argc, char **argv)
 			net.motes[i].boot_cycle = (uint64_t)(boot_random(&rng) * boot_spread * (double)CPU_HZ);
 		}
 	}
+	/* --boot, --reboot, --off, in cycles of the run */
+	net.boot_spread = boot_spread;
+	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
+	for (int k = 0; k < boots.n; k++)
+		parse_boot(boots.v[k], seconds);
+	for (int k = 0; k < reboots.n; k++)
+		parse_reboot(reboots.v[k], seconds);
+	for (int k = 0; k < offs.n; k++)
+		parse_off(offs.v[k], seconds);
+	for (int i = 0; i < net.n; i++)
+		check_events(&net.motes[i]);
 
 	if (spi_trace && !(trace = fopen(spi_trace, "w")))
 		input_error("cannot write %s: %s", spi_trace, strerror(errno));
@@ -1844,15 +2215,19 @@ int main(int argc, char **argv)
 		}
 	}
 
-	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
 	simavr_error[0] = 0;
 	start = wall_clock();
 	for (uint64_t B = 0; B < net.limit;) {
 		B += CH_BYTE_CYCLES;
 		if (B > net.limit)
 			B = net.limit;
-		for (int i = 0; i < net.n; i++)
-			run_to(&net.motes[i], B);
+		for (int i = 0; i < net.n; i++) {
+			struct mote *mo = &net.motes[i];
+			if (mo->nevents)
+				run_events(mo, B);
+			if (mo->powered)
+				run_to(mo, B);
+		}
 		ch_step(net.ch, B);
 	}
 	for (int i = 0; i < net.n; i++) {
