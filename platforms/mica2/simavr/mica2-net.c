@@ -6,7 +6,7 @@
  *
  *   mica2-net --mote ID[-ID]=IMAGE ... --seconds S [--topology F] [--loss P]
  *             [--seed N] [--boot-spread S] [--boot ID=S ...] [--reboot ID@S ...]
- *             [--off ID@S1-S2 ...] [--serial-dir D]
+ *             [--off ID@S1-S2 ...] [--dump ID[-ID]=SYMBOL ...] [--serial-dir D]
  *             [--spi-trace F] [--reg-trace F] [--led-trace F]
  *             [--profile ID[-ID]=MAP ... [--profile-dir D [--profile-every MS]]]
  *             [--json]
@@ -104,6 +104,13 @@
  * a reboot not while it is off; a mote stopped by a crash is not revived.
  * Each mote reports `boots` and `boot_cycles` (the cycle each began), and
  * with --off `cpu_off_cycles` (the duty cycle is of the time powered).
+ *
+ * Dumps (--dump ID=SYMBOL): at the end of the run, the bytes of a variable
+ * of the mote's image, an object of its symbol table in RAM (.data, .bss
+ * or .noinit) such as nesC's QTableC__0__q, as `mote ID dump SYMBOL: HEX`
+ * (in RAM order), and with --json as "dump": {"SYMBOL": "HEX"}. A crashed
+ * mote's are its RAM when it stopped. A symbol the image lacks, or one that
+ * is no such variable (a function, a linker symbol), is an input error.
  *
  * Output: `name: value` lines, the run's first, then `mote ID NAME: VALUE`
  * per mote (or one JSON document with --json). A mote whose firmware
@@ -241,6 +248,10 @@ struct mote {
 	int sp_low_held;		/* ... held since, in instructions */
 	unsigned stack_max_before;	/* the deepest stack before a power cycle repainted */
 
+	/* --dump: variables printed at the end */
+	struct dump *dumps;
+	int ndumps;
+
 	struct profile *prof;		/* --profile: NULL when not profiled */
 };
 
@@ -250,6 +261,12 @@ struct mote_event {
 	uint64_t cycle;
 	int kind;
 	const char *opt, *text;		/* the option, for its errors */
+};
+
+/* A RAM variable of the image (--dump), from its symbol table. */
+struct dump {
+	const char *symbol;
+	uint16_t addr, size;		/* data-space address */
 };
 
 /* A class map (--profile): one class per flash word, 0 for "inherit". */
@@ -339,6 +356,10 @@ static void help(void)
 	       "                      repeatable, several per mote; `boots` counts them\n"
 	       "  --off ID@S1-S2      mote ID powered off from S1 to S2 seconds (MCU and CC1000 lose\n"
 	       "                      their state), booting afresh at S2\n"
+	       "  --dump ID=SYMBOL    at the end, print the bytes of variable SYMBOL of mote ID's RAM\n"
+	       "                      (an object of the image's .data, .bss or .noinit, by its\n"
+	       "                      symbol-table name) as `mote ID dump SYMBOL: HEX`; ID-ID for a\n"
+	       "                      range; repeatable\n"
 	       "  --serial-dir D      write each mote's UART0 bytes to D/mote-ID.bin\n"
 	       "  --spi-trace F       write every TX burst as `tx: ID CYCLE HEXBYTES` (the bytes\n"
 	       "                      each firmware put on the air; CYCLE: the burst's start;\n"
@@ -1573,6 +1594,45 @@ static void out_end(void)
 		printf("\n ]\n}\n");
 }
 
+/* --dump: `mote ID dump SYMBOL: HEX` lines, or "dump": {"SYMBOL": "HEX"}. */
+static void out_dumps(const struct mote *mo)
+{
+	char name[PROFILE_PATH_MAX];
+	if (json) {
+		const struct mote *m = out_mote;
+		out_key("dump");
+		printf("{");
+		json_first = 1;
+		out_mote = NULL;	/* keys inside the object, without the mote's prefix */
+		for (int d = 0; d < mo->ndumps; d++) {
+			const struct dump *du = &mo->dumps[d];
+			printf("%s\n    \"", json_first ? "" : ",");
+			for (const char *c = du->symbol; *c; c++)
+				if (*c == '"' || *c == '\\')
+					printf("\\%c", *c);
+				else
+					putchar(*c);
+			printf("\": \"");
+			for (unsigned k = 0; k < du->size; k++)
+				printf("%02x", mo->avr->data[du->addr + k]);
+			putchar('"');
+			json_first = 0;
+		}
+		printf("\n   }");
+		out_mote = m;
+		json_first = 0;
+		return;
+	}
+	for (int d = 0; d < mo->ndumps; d++) {
+		const struct dump *du = &mo->dumps[d];
+		snprintf(name, sizeof(name), "dump %s", du->symbol);
+		out_key(name);
+		for (unsigned k = 0; k < du->size; k++)
+			printf("%02x", mo->avr->data[du->addr + k]);
+		putchar('\n');
+	}
+}
+
 static void report_mote(const struct mote *mo)
 {
 	const struct ch_stats *st = ch_stats(net.ch, mo->index);
@@ -1674,6 +1734,8 @@ static void report_mote(const struct mote *mo)
 	out_u64("stack_max_bytes", stack_max(mo));
 	out_u64("stack_lowest_sp", mo->lowest_sp);	/* after every instruction */
 	out_u64("bss_end", mo->image->static_end);	/* _end: after .bss and .noinit */
+	if (mo->ndumps)
+		out_dumps(mo);
 }
 
 /* ---- the command line ------------------------------------------------------- */
@@ -1824,7 +1886,9 @@ static unsigned load_topology(const char *path)
 	return first_loss;
 }
 
-/* ---- --boot, --reboot, --off ------------------------------------------ */
+/* ---- --boot, --reboot, --off, --dump ----------------------------------- */
+
+#define SYMBOL_MAX 256
 
 /* The options' values, in order, for after the motes are known. */
 struct optlist {
@@ -1973,6 +2037,88 @@ static void check_events(struct mote *mo)
 	}
 }
 
+/* The data-space address and size of a variable of the image: an object of
+ * its symbol table in RAM (.data, .bss, .noinit). */
+static void find_variable(const struct image *im, const char *value, const char *symbol, struct dump *d)
+{
+	int fd = open(im->path, O_RDONLY);
+	Elf *e;
+	Elf_Scn *scn = NULL;
+	size_t shstrndx;
+	GElf_Shdr sh;
+	GElf_Sym found;
+	int have = 0;
+	const char *section = NULL;
+	if (fd < 0)
+		input_error("cannot read image %s: %s", im->path, strerror(errno));
+	e = elf_begin(fd, ELF_C_READ, NULL);
+	if (!e || elf_getshdrstrndx(e, &shstrndx) != 0)
+		input_error("image %s is not a readable ELF file", im->path);
+	while (!have && (scn = elf_nextscn(e, scn)) != NULL) {
+		Elf_Data *syms;
+		size_t count;
+		if (!gelf_getshdr(scn, &sh) || sh.sh_type != SHT_SYMTAB)
+			continue;
+		syms = elf_getdata(scn, NULL);
+		count = sh.sh_entsize ? sh.sh_size / sh.sh_entsize : 0;
+		for (size_t i = 0; syms && i < count; i++) {
+			GElf_Sym s;
+			const char *sn;
+			if (!gelf_getsym(syms, (int)i, &s) || !(sn = elf_strptr(e, sh.sh_link, s.st_name)))
+				continue;
+			if (strcmp(sn, symbol) == 0) {
+				found = s;
+				have = 1;
+				break;
+			}
+		}
+	}
+	if (!have)
+		input_error("--dump %s: image %s has no symbol '%s'", value, im->path, symbol);
+	if (found.st_shndx != SHN_UNDEF && found.st_shndx < SHN_LORESERVE) {
+		Elf_Scn *in = elf_getscn(e, found.st_shndx);
+		if (in && gelf_getshdr(in, &sh))
+			section = elf_strptr(e, shstrndx, sh.sh_name);
+	}
+	if (GELF_ST_TYPE(found.st_info) != STT_OBJECT || found.st_size == 0 || !section ||
+	    found.st_value < 0x800100 || found.st_value + found.st_size > 0x800000 + RAMEND + 1)
+		input_error("--dump %s: '%s' in %s is not a variable in RAM (an object of .data, .bss or "
+			    ".noinit, with a size): %s%s, size %" PRIu64 ", address 0x%06" PRIx64, value, symbol,
+			    im->path, GELF_ST_TYPE(found.st_info) == STT_FUNC ? "a function" :
+			    GELF_ST_TYPE(found.st_info) == STT_OBJECT ? "an object" : "a symbol",
+			    section ? (strcmp(section, ".text") == 0 ? " in .text" : "") : " with no section",
+			    (uint64_t)found.st_size, (uint64_t)found.st_value);
+	d->symbol = symbol;
+	d->addr = (uint16_t)(found.st_value - 0x800000);
+	d->size = (uint16_t)found.st_size;
+	elf_end(e);
+	close(fd);
+}
+
+/* --dump ID[-ID]=SYMBOL */
+static void parse_dump(const char *v)
+{
+	struct spec sp;
+	parse_spec("--dump", "SYMBOL", v, &sp);
+	if (strlen(sp.image) > SYMBOL_MAX)
+		usage_error("--dump %s: a symbol of at most %d characters", v, SYMBOL_MAX);
+	for (unsigned id = sp.lo; id <= sp.hi; id++) {
+		struct mote *mo = option_mote("--dump", v, id);
+		struct dump d, *p;
+		int seen = 0;
+		find_variable(mo->image, v, sp.image, &d);
+		for (int k = 0; k < mo->ndumps; k++)
+			seen |= strcmp(mo->dumps[k].symbol, d.symbol) == 0;
+		if (seen)
+			continue;
+		p = realloc(mo->dumps, sizeof(*p) * (size_t)(mo->ndumps + 1));
+		if (!p)
+			out_of_memory();
+		p[mo->ndumps++] = d;
+		mo->dumps = p;
+	}
+}
+
 static int by_id(const void *a, const void *b)
 {
 	const struct mote *x = a, *y = b;
@@ -2008,7 +2154,7 @@ int main(int argc, char **argv)
 	FILE *trace = NULL;
 	uint16_t ids[MAX_MOTES];
 	double start;
-	struct optlist boots = { 0 }, reboots = { 0 }, offs = { 0 };
+	struct optlist boots = { 0 }, reboots = { 0 }, offs = { 0 }, dumps = { 0 };
 
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = NULL;
@@ -2033,7 +2179,7 @@ int main(int argc, char **argv)
 		    strcmp(a, "--led-trace") != 0 && strcmp(a, "--profile") != 0 &&
 		    strcmp(a, "--profile-dir") != 0 && strcmp(a, "--profile-every") != 0 &&
 		    strcmp(a, "--boot-spread") != 0 && strcmp(a, "--boot") != 0 && strcmp(a, "--reboot") != 0 &&
-		    strcmp(a, "--off") != 0)
+		    strcmp(a, "--off") != 0 && strcmp(a, "--dump") != 0)
 			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
 		if (i + 1 >= argc)
 			usage_error("option %s needs a value", a);
@@ -2072,6 +2218,8 @@ int main(int argc, char **argv)
 			optlist_add(&reboots, v);
 		} else if (strcmp(a, "--off") == 0) {
 			optlist_add(&offs, v);
+		} else if (strcmp(a, "--dump") == 0) {
+			optlist_add(&dumps, v);
 		} else if (strcmp(a, "--serial-dir") == 0) {
 			serial_dir = v;
 		} else if (strcmp(a, "--spi-trace") == 0) {
@@ -2145,7 +2293,7 @@ int main(int argc, char **argv)
 			net.motes[i].boot_cycle = (uint64_t)(boot_random(&rng) * boot_spread * (double)CPU_HZ);
 		}
 	}
-	/* --boot, --reboot, --off, in cycles of the run */
+	/* --boot, --reboot, --off (in cycles of the run), --dump */
 	net.boot_spread = boot_spread;
 	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
 	for (int k = 0; k < boots.n; k++)
@@ -2156,6 +2304,8 @@ int main(int argc, char **argv)
 		parse_off(offs.v[k], seconds);
 	for (int i = 0; i < net.n; i++)
 		check_events(&net.motes[i]);
+	for (int k = 0; k < dumps.n; k++)
+		parse_dump(dumps.v[k]);
 
 	if (spi_trace && !(trace = fopen(spi_trace, "w")))
 		input_error("cannot write %s: %s", spi_trace, strerror(errno));
