@@ -67,13 +67,24 @@ def build_test_firmware():
 
 
 def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_trace=None,
-        boot_spread=None, timing=False, profile=None, profile_dir=None, profile_every=None):
+        boot_spread=None, timing=False, profile=None, profile_dir=None, profile_every=None,
+        boot=None, reboot=None, off=None, dump=None):
     """Runs mica2-net with motes ["ID[-ID]=IMAGE", ...] (each booting at a
     random time within boot_spread seconds; all at cycle 0 by default);
     returns its report (a dict, with "per_mote" a list), "exit_status" (1
     when a mote crashed), "errors" (its stderr lines) and, with timing,
     "wall_seconds" as the harness measured it. Input errors raise ChipError
     with the harness's one-line message.
+
+    boot, {id: seconds}, holds those motes in reset until then (instead of
+    boot_spread's draw); reboot, [(id, seconds), ...], resets a mote's MCU
+    then (as its reset pin: RAM kept, the firmware starts again; the CC1000
+    is not reset); off, [(id, s1, s2), ...], powers a mote off from s1 to
+    s2 (it boots afresh at s2). Each mote's report has "boots" and
+    "boot_cycles" (a list: the cycle each boot began). dump, {id: [symbol,
+    ...]}, reads those variables (objects in RAM, by their names in the
+    image's symbol table, e.g. QTableC__0__q) out of the mote's RAM at the
+    end of the run: m["dump"][symbol] is their bytes.
 
     profile, {id: classes or map file}, profiles those motes (classes as
     profile_map() takes them, DEFAULT_CLASSES for instance; the map is made
@@ -89,13 +100,31 @@ def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_t
             if profile_every is not None:
                 cmd += ["--profile-every", str(profile_every)]
             report = _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread,
-                          timing, cmd)
+                          timing, cmd + _event_args(boot, reboot, off, dump))
             for m in report["per_mote"]:
                 if "profile_classes" in m:
                     m["profile"] = read_profile(os.path.join(where, "mote-%d.csv" % m["id"]), m,
                                                 profile_every or 10)
             return report
-    return _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing, [])
+    return _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing,
+                _event_args(boot, reboot, off, dump))
+
+
+def _event_args(boot, reboot, off, dump):
+    """--boot, --reboot, --off and --dump options."""
+    args = []
+    for mote_id, t in sorted((boot or {}).items()):
+        args += ["--boot", "%d=%r" % (mote_id, float(t))]
+    for mote_id, t in reboot or ():
+        args += ["--reboot", "%d@%r" % (mote_id, float(t))]
+    for mote_id, t1, t2 in off or ():
+        args += ["--off", "%d@%r-%r" % (mote_id, float(t1), float(t2))]
+    for mote_id, symbols in sorted((dump or {}).items()):
+        if isinstance(symbols, str):
+            symbols = [symbols]
+        for symbol in symbols:
+            args += ["--dump", "%d=%s" % (mote_id, symbol)]
+    return args
 
 
 def _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing, extra):
@@ -126,6 +155,11 @@ def _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_sprea
         raise ChipError("mica2-net printed no JSON report")
     report["exit_status"] = done.returncode
     report["errors"] = errors
+    for m in report.get("per_mote", ()):
+        if isinstance(m.get("boot_cycles"), str):
+            m["boot_cycles"] = [int(c) for c in m["boot_cycles"].split()]
+        if "dump" in m:
+            m["dump"] = {symbol: bytes.fromhex(hexed) for symbol, hexed in m["dump"].items()}
     for line in done.stderr.splitlines():
         if line.startswith("wall_seconds: "):
             report["wall_seconds"] = float(line.split(": ", 1)[1])
@@ -706,6 +740,8 @@ def summary_lines(report):
             state += " at cycle %d (%.6f s), pc %s: %s" % (m["stop_cycle"], _seconds(m["stop_cycle"]),
                                                            m["stop_pc"], m["stop_reason"])
         booted = " (booted at %.6f s)" % _seconds(m["boot_cycle"]) if m.get("boot_cycle") else ""
+        if m.get("boots", 1) > 1:
+            booted += " (%d boots, the last at %.6f s)" % (m["boots"], _seconds(m["boot_cycles"][-1]))
         out.append("mote %d (%s)%s: %s" % (m["id"], m["image"], booted, state))
         out.append("  packets: sent %d frame%s (%d bad CRC, %d cut short), %d ack%s; heard %d cleanly; "
                    "missed %d to collisions, %d to loss, %d too weak, %d not listening"
