@@ -64,15 +64,18 @@ def test_message_counts_are_what_the_learner_promises(testbed_run):
     per_iteration = documented(learner, "2", os.path.dirname(mote_image))
     names = kind_names(learner)
     sent = {name: 0 for name in names.values()}
+    failed = dict(sent)
     for r in run["motes"].values():
         for kind, t in r["traffic"].items():
             sent[names[kind]] += t["sent"]
-    learnt = min(r["final"]["iteration"] for r in run["motes"].values())
+            failed[names[kind]] += t["failed"]
+    learnt = [r["final"]["iteration"] for r in run["motes"].values()]
     for name, n in per_iteration.items():
-        # A mote sends its messages once per iteration it learns in, never
-        # more; `sent` counts the frames the radio reported sent, and on the
-        # chip's shared channel a few broadcasts fail after their congestion
-        # backoffs (CQL: 17 of 1,000 deltas), so the floor has 5 % to spare.
-        assert sent[name] <= n * ITERATIONS, (learner, name, sent[name])
-        assert sent[name] >= 0.95 * n * learnt, (learner, name, sent[name])
-    assert set(sent) == set(per_iteration) | {k for k, v in sent.items() if v == 0}
+        # Every mote means to send its messages once per iteration it learns
+        # in: what went out and what could not (on the chip's shared channel a
+        # few broadcasts fail after their congestion backoffs) add up to that.
+        assert sent[name] + failed[name] <= n * ITERATIONS, (learner, name, sent[name], failed[name])
+        assert sent[name] + failed[name] >= n * min(learnt), (learner, name, sent[name], failed[name])
+        assert failed[name] <= 0.05 * n * ITERATIONS, (learner, name, failed[name])
+    for name in set(sent) - set(per_iteration):
+        assert sent[name] == failed[name] == 0, (learner, name)

@@ -60,6 +60,7 @@ typedef nx_struct lightgrid_traffic {
   nx_uint32_t duplicate;      /* received twice */
   nx_uint32_t bytes_sent;
   nx_uint32_t bytes_received;
+  nx_uint32_t failed;         /* meant to be sent and not sent (buffer busy, radio refused or failed) */
 } lightgrid_traffic_t;
 
 /* Sent at boot by an image on the wrong node, and by a mote that hears no

@@ -317,6 +317,7 @@ implementation {
     m->duplicate = t.duplicate;
     m->bytes_sent = t.bytesSent;
     m->bytes_received = t.bytesReceived;
+    m->failed = t.failed;
     trafficKind++;
     if (call TrafficSend.send(AM_BROADCAST_ADDR, &trafficMsg, sizeof(lightgrid_traffic_t)) != SUCCESS)
       reportDone();

@@ -138,6 +138,7 @@ static inline uint8_t drl_bits(uint8_t mask)
 typedef struct {
   uint32_t sent, received, missed, late, duplicate;
   uint32_t bytesSent, bytesReceived;
+  uint32_t failed;            /* meant to be sent and not sent */
 } drl_traffic_t;
 
 #ifdef DRL_NEIGHBOURS

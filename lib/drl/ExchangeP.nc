@@ -63,6 +63,10 @@ implementation {
       m->value = value;
       if (call AMSend.send(AM_BROADCAST_ADDR, &msg, sizeof(drl_scalar_msg_t)) == SUCCESS)
         sending = TRUE;
+      else
+        call Traffic.failed(KIND);
+    } else {
+      call Traffic.failed(KIND);
     }
     if ((received & expect) == expect)
       post complete();
@@ -75,6 +79,8 @@ implementation {
     sending = FALSE;
     if (err == SUCCESS)
       call Traffic.sent(KIND, sizeof(drl_scalar_msg_t));
+    else
+      call Traffic.failed(KIND);
   }
 
   event message_t* Receive.receive(message_t* m, void* payload, uint8_t len) {

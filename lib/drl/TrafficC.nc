@@ -37,6 +37,11 @@ implementation {
       counts[kind].duplicate++;
   }
 
+  command void Traffic.failed(uint8_t kind) {
+    if (kind < DRL_MESSAGE_KINDS)
+      counts[kind].failed++;
+  }
+
   command void TrafficLog.read(uint8_t kind, drl_traffic_t* out) {
     if (kind < DRL_MESSAGE_KINDS)
       *out = counts[kind];

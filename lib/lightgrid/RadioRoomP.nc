@@ -64,6 +64,7 @@ implementation {
       counts[ROOM_KIND_ACT].bytesSent += sizeof(room_act_t);
     } else {
       /* The radio is off or its queue full: the answer timer asks again. */
+      counts[ROOM_KIND_ACT].failed++;
       call AnswerTimer.startOneShot(ROOM_ANSWER_SLACK_MS);
     }
   }
@@ -75,6 +76,8 @@ implementation {
 
   event void ActSend.sendDone(message_t* msg, error_t err) {
     sending = FALSE;
+    if (err != SUCCESS)
+      counts[ROOM_KIND_ACT].failed++;
     if (!acted || answered || evaluated)
       return;
     if (resend) {

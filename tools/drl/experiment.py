@@ -23,7 +23,7 @@ SETTINGS_DIR = room.SETTINGS_DIR
 ENVIRONMENTS = ("deterministic", "partial", "full")
 CHANNELS = ("ideal", "radio")
 WINDOW = 1000          # iterations per point of the reward and convergence curves
-TRAFFIC_FIELDS = ("sent", "received", "missed", "late", "duplicate", "bytes_sent", "bytes_received")
+TRAFFIC_FIELDS = ("sent", "received", "missed", "late", "duplicate", "bytes_sent", "bytes_received", "failed")
 BOOT_SPREAD = 0.05     # seconds: the motes start within one iteration of each other
 
 

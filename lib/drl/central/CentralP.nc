@@ -96,6 +96,10 @@ implementation {
       m->greedy = greedy;
       if (call JointSend.send(AM_BROADCAST_ADDR, &jointMsg, sizeof(drl_joint_msg_t)) == SUCCESS)
         jointBusy = TRUE;
+      else
+        call Traffic.failed(DRL_KIND_JOINT);
+    } else {
+      call Traffic.failed(DRL_KIND_JOINT);
     }
     signal Learner.learnt(SUCCESS);
   }
@@ -121,6 +125,10 @@ implementation {
       m->reward = r;
       if (call ReportSend.send(DRL_NODE_OF_AGENT(SINK), &reportMsg, sizeof(drl_report_msg_t)) == SUCCESS)
         reportBusy = TRUE;
+      else
+        call Traffic.failed(DRL_KIND_REPORT);
+    } else {
+      call Traffic.failed(DRL_KIND_REPORT);
     }
     call Wait.startOneShot(2 * DRL_CENTRAL_WAIT_MS);
     return SUCCESS;
@@ -185,11 +193,15 @@ implementation {
     reportBusy = FALSE;
     if (err == SUCCESS)
       call Traffic.sent(DRL_KIND_REPORT, sizeof(drl_report_msg_t));
+    else
+      call Traffic.failed(DRL_KIND_REPORT);
   }
 
   event void JointSend.sendDone(message_t* m, error_t err) {
     jointBusy = FALSE;
     if (err == SUCCESS)
       call Traffic.sent(DRL_KIND_JOINT, sizeof(drl_joint_msg_t));
+    else
+      call Traffic.failed(DRL_KIND_JOINT);
   }
 }

@@ -121,6 +121,10 @@ implementation {
       m->chosen = action;
       if (call DownSend.send(AM_BROADCAST_ADDR, &downMsg, sizeof(drl_ve_down_msg_t)) == SUCCESS)
         downBusy = TRUE;
+      else
+        call Traffic.failed(DRL_KIND_VE_DOWN);
+    } else if (needed) {
+      call Traffic.failed(DRL_KIND_VE_DOWN);
     }
     shareDelta();
   }
@@ -159,6 +163,10 @@ implementation {
       upLen = (uint8_t)(offsetof(drl_ve_up_msg_t, table) + 2 * size);
       if (call UpSend.send(DRL_NODE_OF_AGENT(recipient), &upMsg, upLen) == SUCCESS)
         upBusy = TRUE;
+      else
+        call Traffic.failed(DRL_KIND_VE_UP);
+    } else {
+      call Traffic.failed(DRL_KIND_VE_UP);
     }
     waitForScope();
   }
@@ -257,12 +265,16 @@ implementation {
     upBusy = FALSE;
     if (err == SUCCESS)
       call Traffic.sent(DRL_KIND_VE_UP, upLen);
+    else
+      call Traffic.failed(DRL_KIND_VE_UP);
   }
 
   event void DownSend.sendDone(message_t* m, error_t err) {
     downBusy = FALSE;
     if (err == SUCCESS)
       call Traffic.sent(DRL_KIND_VE_DOWN, sizeof(drl_ve_down_msg_t));
+    else
+      call Traffic.failed(DRL_KIND_VE_DOWN);
   }
 
   event void Deltas.done(uint16_t it, const int32_t* values, uint8_t received) {
