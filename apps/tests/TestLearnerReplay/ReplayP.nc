@@ -4,14 +4,16 @@
 /* Every iteration: choose in the current state, then learn from the next
  * state and a reward drawn from a xorshift generator with a fixed seed. The
  * random generator is reseeded with the same seed on every platform, so the
- * learner explores alike; with the radio on and no neighbours, a learner
- * that waits for messages waits out its timeouts alike too. */
+ * learner explores alike. The radio stays off: the CC1000's CSMA draws its
+ * backoffs from the same generator on the Mica2 (the simulator's radio does
+ * not), and a learner that messages its neighbours then explored
+ * differently on the two. With the radio off its sends fail at once and it
+ * waits out its timeouts, alike on both. */
 module ReplayP @safe() {
   uses {
     interface Boot;
     interface Learner;
     interface ParameterInit<uint16_t> as SeedInit;
-    interface SplitControl as RadioControl;
     interface SplitControl as SerialControl;
     interface AMSend as DoneSend;
     interface Leds;
@@ -21,7 +23,7 @@ implementation {
   /* Set at boot: the simulator keeps no initial values of module
    * variables (nesC's -fnesc-simulate drops them). */
   uint32_t rng, t, hash, failed;
-  uint8_t state, started;
+  uint8_t state;
   message_t doneMsg;
 
   task void step();
@@ -38,17 +40,9 @@ implementation {
     hash = 2166136261UL;
     call SeedInit.init(REPLAY_SEED);
     call SerialControl.start();
-    call RadioControl.start();
   }
 
-  void ready() {
-    if (++started == 2)
-      post step();
-  }
-
-  event void RadioControl.startDone(error_t err) { ready(); }
-  event void SerialControl.startDone(error_t err) { ready(); }
-  event void RadioControl.stopDone(error_t err) { }
+  event void SerialControl.startDone(error_t err) { post step(); }
   event void SerialControl.stopDone(error_t err) { }
 
   task void step() {

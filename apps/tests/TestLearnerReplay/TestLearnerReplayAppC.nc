@@ -4,13 +4,12 @@
  * rewards from a fixed generator instead of a room. */
 configuration TestLearnerReplayAppC { }
 implementation {
-  components MainC, ReplayP, LearnerC, RandomC, ActiveMessageC, SerialActiveMessageC, LedsC;
+  components MainC, ReplayP, LearnerC, RandomC, SerialActiveMessageC, LedsC;
   components new SerialAMSenderC(AM_REPLAY_DONE) as DoneSender;
 
   ReplayP.Boot -> MainC;
   ReplayP.Learner -> LearnerC;
   ReplayP.SeedInit -> RandomC;
-  ReplayP.RadioControl -> ActiveMessageC;
   ReplayP.SerialControl -> SerialActiveMessageC;
   ReplayP.DoneSend -> DoneSender;
   ReplayP.Leds -> LedsC;
