@@ -265,7 +265,7 @@ LATE, LATE_AT = 3, 2.0          # mote 3 boots at 2 s: the first beacons are bef
 REBOOTED, REBOOT_AT = 4, 37.7   # mote 4 is reset near the 75th iteration's beacon
 AM_BEACON, AM_ACT = 0x58, 0x59  # RoomProtocol.h
 ROOM_RETRY = 2
-ACT_WINDOW_S = 200 / 1024       # ROOM_ACT_WINDOW_MS: the room evaluates by then
+ACT_WINDOW_S = 230 / 1024       # ROOM_ACT_WINDOW_MS: the room evaluates by then
 QTABLE = "QTableC__0__q"        # the IL learner's Q-table: int16 q[3 states][3 actions]
 
 
@@ -399,7 +399,8 @@ def test_a_rebooted_motes_counters_start_again(lightgrid):
     acted = {m: [it["iteration"] for it in run["room"]["iterations"] if it["acted"] >> (m - 1) & 1]
              for m in range(1, 6)}
     final = run["motes"][REBOOTED]["final"]
-    after = [k for k in acted[REBOOTED] if beacon[k] > REBOOT_AT]
+    # (an iteration still open at the reboot counts: the mote may join it on a repeat beacon)
+    after = [k for k in acted[REBOOTED] if beacon[k] + ACT_WINDOW_S > REBOOT_AT]
     assert final["flags"] & 2                               # LIGHTGRID_FINAL
     assert final["iteration"] <= len(after) <= final["iteration"] + final["lost"], (final, len(after))
     assert final["iteration"] < ITERATIONS // 2 + 5

@@ -101,7 +101,10 @@ implementation {
     sendAct(TRUE);
   }
 
-  void start(uint32_t t, uint8_t state) {
+  /* A mote that hears the first beacon acts in its slot; one that joins on
+   * a repeat, which only the motes not heard yet answer, acts at once so
+   * that it still makes the room's window. */
+  void start(uint32_t t, uint8_t state, bool slotted) {
     if (acted && !answered)
       counts[ROOM_KIND_OUTCOME].missed++;
     call AnswerTimer.stop();
@@ -111,7 +114,7 @@ implementation {
     acted = answered = evaluated = FALSE;
     resend = FALSE;
     inSlot = FALSE;
-    call SlotTimer.startOneShot((uint32_t)self() * ROOM_ACT_SLOT_MS);
+    call SlotTimer.startOneShot(slotted ? (uint32_t)self() * ROOM_ACT_SLOT_MS : 0);
     signal Room.started(t, state);
   }
 
@@ -138,13 +141,13 @@ implementation {
           counts[ROOM_KIND_BEACON].duplicate++;
         }
       } else {
-        start(b->iteration, b->state[self()]);
+        start(b->iteration, b->state[self()], FALSE);
       }
       return msg;
     }
     /* A first beacon: a new iteration, or the same number again when nobody
      * answered the last one. */
-    start(b->iteration, b->state[self()]);
+    start(b->iteration, b->state[self()], TRUE);
     return msg;
   }
 

@@ -16,12 +16,15 @@
 #define ROOM_START_MS 1000
 #endif
 #ifndef ROOM_ACT_WINDOW_MS
-#define ROOM_ACT_WINDOW_MS 200
+#define ROOM_ACT_WINDOW_MS 230
 #endif
 /* The room node beacons again, for the motes it has not heard, this long
- * after the beacon, when the motes' act slots are over (RoomProtocol.h). */
+ * after the beacon, when the motes' act slots are over (RoomProtocol.h): at
+ * 140 ms the fifth mote's act, sent 100 ms after it heard the beacon, was
+ * often still on the air, and drew a repeat beacon and a duplicate act in
+ * three iterations of four. */
 #ifndef ROOM_BEACON_RETRY_MS
-#define ROOM_BEACON_RETRY_MS 140
+#define ROOM_BEACON_RETRY_MS 170
 #endif
 /* The built-in room's answer comes this long after the evaluation: the time
  * a light sensor needs (the room node's is its radio message). */
