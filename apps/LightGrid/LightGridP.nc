@@ -43,6 +43,7 @@ implementation {
   uint32_t pendingAt;
   uint16_t spanMax;           /* the longest start-to-learnt, in ms */
   bool heardRoom;             /* a start since the last Watch tick */
+  bool foreignReported;       /* ... and a foreign room reported since then */
   bool last;                  /* the iteration in progress is the experiment's last */
   bool finished;
 
@@ -132,9 +133,10 @@ implementation {
       finish();
       return;
     }
-    if (!heardRoom)
+    if (!heardRoom && !foreignReported)
       reportError(LIGHTGRID_NO_ROOM, 0);
     heardRoom = FALSE;
+    foreignReported = FALSE;
   }
 
   void begin(uint8_t s, uint32_t at) {
@@ -188,8 +190,12 @@ implementation {
       iterationDone();
   }
 
+  /* Once per ROOM_SILENCE_MS, not once per beacon. */
   event void Room.foreign(uint16_t tag) {
-    reportError(LIGHTGRID_FOREIGN_ROOM, tag);
+    if (!foreignReported) {
+      foreignReported = TRUE;
+      reportError(LIGHTGRID_FOREIGN_ROOM, tag);
+    }
   }
 
   event void Learner.learnt(error_t result) {
