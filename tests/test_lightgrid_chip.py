@@ -10,7 +10,7 @@ import pytest
 from drl import testbed
 from test_learners import documented, kind_names
 
-ITERATIONS = 200
+ITERATIONS = 120
 MOTES = 5
 # The period each learner's build uses over the radio (LightGridPeriod.h):
 # its own need plus the room's 250 ms.

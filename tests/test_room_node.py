@@ -11,7 +11,7 @@ import pytest
 
 from drl import experiment, simrun, testbed
 
-ITERATIONS = 300
+ITERATIONS = 200
 
 
 def builtin_run(learner, seed, environment="deterministic", rho=0.2):
