@@ -232,6 +232,12 @@ def cmd_bench(args):
             chip.bench(seconds=args.seconds or 20)
         except chip.ChipError as e:
             fail(str(e))
+    if args.case in ("all", "energy"):
+        from drl import chip, energy, testbed
+        try:
+            energy.bench()
+        except (chip.ChipError, testbed.TestbedError, energy.EnergyError) as e:
+            fail(str(e))
     if args.case in ("all", "testbed"):
         from drl import chip, testbed
         try:
@@ -399,8 +405,9 @@ def parser():
 
     b = sub.add_parser("bench", help="simulator speed: light-grid runs; events per second for 2 to 1,000 motes; "
                                      "chip: simulated seconds per wall second of mica2-net; testbed: every learner on six "
-                                     "simulated Mica2s (sizes, stack, cycles, bytes, duty, period)")
-    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip", "testbed"),
+                                     "simulated Mica2s (sizes, stack, cycles, bytes, duty, period); energy: the "
+                                     "packet simulator's ledger against the chip's")
+    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip", "testbed", "energy"),
                    default="all")
     b.add_argument("--seconds", type=positive(int), default=None,
                    help="simulated seconds per run (default 3600; chip: 20)")

@@ -1,0 +1,136 @@
+"""The Mica2's energy, as the simulated chip spends it.
+
+mica2-net reports, per mote, the cycles spent active and in each sleep mode
+the firmware chose (MCUCR's SM bits at each `sleep`), the time the CC1000
+spent in each of its modes (and in TX by PA_POW byte), and the cycles each
+LED was lit. This module prices them with the Mica2 currents of
+shared/reference/platform.md section 2.1 (PowerTOSSIM's measured figures,
+3.0 V; the radio's crystal and bias states from Avrora, section 2.2), so
+that the packet simulator's ledger can be compared with the chip's
+(`scripts/lightgrid bench energy`)."""
+
+from . import chip
+
+VOLTAGE = 3.0
+# mA by ATmega128 state (PowerTOSSIM measured, platform.md 2.1).
+CPU_MA = {"active": 8.0, "idle": 3.2, "adc_noise_reduction": 1.0, "power_down": 0.103,
+          "power_save": 0.110, "standby": 0.216, "extended_standby": 0.223}
+# mA by CC1000 state: RX PowerTOSSIM's, the start-up states Avrora's (2.2).
+RADIO_MA = {"power_down": 0.0002, "crystal": 0.06, "bias": 1.38, "rx": 7.03}
+# TX by PA_POW (PowerTOSSIM measured and interpolated, 2.1).
+TX_MA = {0x00: 3.72, 0x01: 5.21, 0x02: 5.3, 0x03: 5.37, 0x04: 5.75, 0x05: 6.1, 0x06: 6.47,
+         0x07: 6.67, 0x08: 6.87, 0x09: 7.05, 0x0A: 7.33, 0x0B: 7.6, 0x0C: 7.93, 0x0E: 8.15,
+         0x0F: 8.47, 0x40: 9.5, 0x50: 10.5, 0x60: 11.57, 0x70: 12.6, 0x80: 13.77, 0x90: 15.0,
+         0xC0: 17.37, 0xE0: 19.5, 0xFF: 21.48}
+LED_MA = 2.2
+
+
+class EnergyError(RuntimeError):
+    pass
+
+
+def tx_ma(pa_pow):
+    """TX current at a PA_POW byte: the table's, or linear between its neighbours."""
+    if pa_pow in TX_MA:
+        return TX_MA[pa_pow]
+    below = max(k for k in TX_MA if k < pa_pow)
+    above = min(k for k in TX_MA if k > pa_pow)
+    return TX_MA[below] + (TX_MA[above] - TX_MA[below]) * (pa_pow - below) / (above - below)
+
+
+def _joules(ma, cycles):
+    return ma / 1000.0 * VOLTAGE * cycles / chip.CPU_HZ
+
+
+def chip_ledger(mote):
+    """{"cpu", "radio", "leds", "total"} joules, and the seconds by CPU state,
+    of one mote of a mica2-net report."""
+    seconds, cpu = {}, 0.0
+    for state, ma in CPU_MA.items():
+        key = "cpu_%s_cycles" % state
+        cycles = mote.get(key, 0)
+        if state != "active" and key not in mote and state not in ("standby", "extended_standby"):
+            raise EnergyError("the chip report has no %s" % key)
+        seconds[state] = cycles / chip.CPU_HZ
+        cpu += _joules(ma, cycles)
+    radio = sum(_joules(ma, mote["radio_%s_cycles" % state]) for state, ma in RADIO_MA.items())
+    tx = 0
+    for key, cycles in mote.items():
+        if key.startswith("radio_tx_cycles_pa_pow_0x"):
+            radio += _joules(tx_ma(int(key[-2:], 16)), cycles)
+            tx += cycles
+    if tx != mote["radio_tx_cycles"]:
+        raise EnergyError("TX time by PA_POW (%d cycles) is not the TX time (%d)" % (tx, mote["radio_tx_cycles"]))
+    leds = sum(_joules(LED_MA, mote["led%d_lit_cycles" % i]) for i in range(3))
+    return {"cpu": cpu, "radio": radio, "leds": leds, "total": cpu + radio + leds, "cpu_seconds": seconds}
+
+
+COMPONENTS = ("cpu", "radio", "leds")
+
+
+def sim_ledger(fields):
+    """The same split from a simapp --per-mote line's fields."""
+    return {"cpu": float(fields["cpu_j"]), "radio": float(fields["radio_j"]), "leds": float(fields["led_j"]),
+            "total": float(fields["energy_j"])}
+
+
+def _mean(ledgers):
+    return {k: sum(l[k] for l in ledgers) / len(ledgers) for k in COMPONENTS + ("total",)}
+
+
+def _app_pair(app, motes, seconds):
+    """One test application on both targets, all motes booted at 0: the
+    per-mote mean of each ledger."""
+    import os
+    from . import paths, simrun
+    d = simrun.app_dir(app)
+    sim_dir = simrun.build(app)
+    res = simrun.batch(sim_dir, motes=motes, seconds=seconds, boot_spread=0, per_mote=True)
+    sims = [sim_ledger(simrun.pairs(line.split(": ", 1)[1])) for line in res["per_mote"]]
+    chip._make(d, app + " for mica2", goal="mica2")
+    elf = os.path.join(d, "build", "mica2", "main.exe")
+    report = chip.run(["0-%d=%s" % (motes - 1, elf)] if motes > 1 else ["0=%s" % elf], seconds)
+    chips = [chip_ledger(m) for m in report["per_mote"]]
+    return _mean(sims), _mean(chips)
+
+
+def _lightgrid_pair(learner, iterations):
+    from . import testbed
+    sim_dir = testbed.build_sim(learner, 2, iterations)
+    room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
+    seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
+    sim = testbed.run_sim(sim_dir, 5, seconds)
+    sims = [sim_ledger(simrun_pairs(line)) for line in sim["sim"]["per_mote"]
+            if not line.startswith("mote 0:")]
+    run = testbed.run_chip(room_image, mote_image, 5, seconds)
+    chips = [chip_ledger(m) for m in run["chip"]["per_mote"] if m["id"] != 0]
+    return _mean(sims), _mean(chips)
+
+
+def simrun_pairs(line):
+    from . import simrun
+    return simrun.pairs(line.split(": ", 1)[1])
+
+
+CASES = (("blink", lambda: _app_pair("Blink", 1, 10.0)),
+         ("serialcounter", lambda: _app_pair("tests/SerialCounter", 1, 10.0)),
+         ("radiocounter", lambda: _app_pair("tests/RadioCounter", 2, 10.0)),
+         ("lightgrid_il", lambda: _lightgrid_pair("il", 100)),
+         ("lightgrid_cql", lambda: _lightgrid_pair("cql", 100)))
+
+
+def bench(out=print):
+    """energy_<app>_<component>_ratio: packet simulator / chip network, with
+    each side's joules per mote on lines of their own."""
+    for name, case in CASES:
+        sim, real = case()
+        for c in COMPONENTS + ("total",):
+            out("energy_%s_%s_sim_joules: %.6f" % (name, c, sim[c]))
+            out("energy_%s_%s_chip_joules: %.6f" % (name, c, real[c]))
+            # A ratio of two nothings (Blink's radio, off: the chip's CC1000 draws
+            # 0.2 uA powered down, the simulator counts 0) says nothing.
+            meaningful = real[c] > 1e-4 or sim[c] > 1e-4
+            out("energy_%s_%s_ratio: %s" % (name, c, "%.3f" % (sim[c] / real[c]) if meaningful and real[c] else "nan"))
+    out("figures: joules per mote (the mean over the motes; LightGrid: the five motes, not the room node), "
+        "packet simulator against the simulated chip for the same firmware and time; Blink and "
+        "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2")
