@@ -4,7 +4,7 @@ import pytest
 from TOSSIM import Tossim
 
 V = 3.0
-MA_RX, MA_TX, MA_LED, MA_CPU, MA_SLEEP = 7.03, 8.47, 2.2, 8.0, 0.110
+MA_RX, MA_TX, MA_LED, MA_CPU, MA_IDLE, MA_SAVE = 7.03, 8.47, 2.2, 8.0, 3.2, 0.110
 
 
 def test_radio_on_for_t_seconds_costs_current_times_3v_times_t(sim_app):
@@ -27,8 +27,13 @@ def test_leds_and_cpu_are_charged(sim_app):
     assert e["led1_s"] == e["led2_s"] == 0
     assert e["led_j"] == pytest.approx(MA_LED / 1000 * V * e["led0_s"], rel=1e-12)
     assert e["cpu_active_s"] + e["cpu_sleep_s"] == pytest.approx(30.0, rel=1e-12)
+    # Asleep: IDLE while the radio listens (the CC1000 clocks bytes into the
+    # SPI), POWER_SAVE otherwise; TestEnergy has no serial port on.
+    assert e["cpu_idle_s"] + e["cpu_power_save_s"] == pytest.approx(e["cpu_sleep_s"], rel=1e-12)
+    assert e["cpu_idle_s"] == pytest.approx(e["radio_rx_s"] + e["radio_tx_s"], rel=2e-3)
     assert e["cpu_j"] == pytest.approx(
-        (MA_CPU * e["cpu_active_s"] + MA_SLEEP * e["cpu_sleep_s"]) / 1000 * V, rel=1e-12)
+        (MA_CPU * e["cpu_active_s"] + MA_IDLE * e["cpu_idle_s"] + MA_SAVE * e["cpu_power_save_s"])
+        / 1000 * V, rel=1e-12)
     assert e["total_j"] == pytest.approx(e["cpu_j"] + e["radio_j"] + e["led_j"], rel=1e-12)
 
 
@@ -47,6 +52,23 @@ def test_transmitting_is_charged_at_the_tx_current(sim_app):
                                          rel=1e-12)
     # the radio is on from start-up (2.2 ms after boot) to the end
     assert e["radio_rx_s"] + e["radio_tx_s"] == pytest.approx(20 - 2.2e-3 - 1e-7, abs=1e-6)
+
+
+def test_a_uart_switched_on_keeps_the_cpu_in_idle(sim_app):
+    # SerialCounter starts its serial port at boot and never stops it: the
+    # Mica2 then idles between events (Mica2SleepRule.h), as on the chip.
+    t = Tossim([], app=sim_app("tests/SerialCounter"), motes=1)
+    t.getNode(0).bootAtTime(0)
+    t.runFor(10)
+    e = t.getNode(0).energy()
+    assert e["cpu_idle_s"] == pytest.approx(e["cpu_sleep_s"], rel=1e-12)
+    assert e["cpu_power_save_s"] == 0
+    # Blink never switches the UART on: power-save.
+    t = Tossim([], app=sim_app("Blink"), motes=1)
+    t.getNode(0).bootAtTime(0)
+    t.runFor(10)
+    e = t.getNode(0).energy()
+    assert e["cpu_power_save_s"] == pytest.approx(e["cpu_sleep_s"], rel=1e-12) and e["cpu_idle_s"] == 0
 
 
 def test_an_unbooted_mote_uses_nothing(sim_app):

@@ -1,16 +1,13 @@
 #include "hardware.h"
+#include "Mica2SleepRule.h"
 
 /* Puts the ATmega128 to sleep when the task queue is empty (TEP 112), in the
- * deepest mode that keeps every enabled wake-up source working:
- *  - IDLE while anything clocked from the CPU clock may interrupt: a UART
- *    or SPI enabled (the radio listening), TWI, Timer1/2/3 interrupts;
- *  - ADC noise reduction while the ADC is on;
- *  - POWER_SAVE while Timer0, running from the 32 kHz crystal, is the only
- *    wake-up source; EXT_STANDBY instead when its next compare is close,
- *    because waking from power-save restarts the main oscillator, which
- *    takes about as long as EXT_STANDBY_T0_THRESHOLD Timer0 ticks;
- *  - POWER_DOWN with no timer at all (only external interrupts wake it).
- * The mode is worked out from the registers at each sleep, so McuPowerState
+ * deepest mode that keeps every enabled wake-up source working, by
+ * Mica2SleepRule.h's rule (IDLE with a UART, the SPI, TWI or a Timer1-3
+ * interrupt on; ADC noise reduction with the ADC on; POWER_SAVE with only
+ * Timer0, EXT_STANDBY when its next compare is within
+ * EXT_STANDBY_T0_THRESHOLD ticks, since waking from power-save restarts the
+ * main oscillator; POWER_DOWN otherwise). The mode is worked out from the registers at each sleep, so McuPowerState
  * has nothing to record. SchedulerBasicP calls sleep() with interrupts off,
  * and it returns with them off again. McuActivity hears of every sleep
  * (ActivityTimeC's meter of active time; nothing when it is not wired): as
@@ -22,31 +19,35 @@ module McuSleepC @safe() {
 }
 implementation {
   enum {
-    /* MCUCR's SM2..SM0 (bits 2, 4, 3) for each mode. */
+    /* MCUCR's SM2..SM0 (bits 2, 4, 3). */
     SLEEP_MASK = _BV(SM2) | _BV(SM1) | _BV(SM0),
-    MODE_IDLE = 0,
-    MODE_ADC_NR = _BV(SM0),
-    MODE_POWER_DOWN = _BV(SM1),
-    MODE_POWER_SAVE = _BV(SM1) | _BV(SM0),
-    MODE_EXT_STANDBY = _BV(SM2) | _BV(SM1) | _BV(SM0),
 
     EXT_STANDBY_T0_THRESHOLD = 12,
     TIMER0_INTERRUPTS = _BV(OCIE0) | _BV(TOIE0),
   };
 
+  /* What is on, read from the registers, and the mode the shared rule
+   * (Mica2SleepRule.h, which the simulator's energy ledger follows too)
+   * picks for it, as MCUCR's SM bits. */
   uint8_t sleepMode() {
-    if ((UCSR0B & (_BV(RXEN0) | _BV(TXEN0))) || (UCSR1B & (_BV(RXEN1) | _BV(TXEN1)))
-        || (SPCR & _BV(SPE)) || (TWCR & _BV(TWEN))
-        || (TIMSK & ~TIMER0_INTERRUPTS) || ETIMSK)
-      return MODE_IDLE;
+    uint8_t on = 0, mode;
+    if ((UCSR0B & (_BV(RXEN0) | _BV(TXEN0))) || (UCSR1B & (_BV(RXEN1) | _BV(TXEN1))))
+      on |= MICA2_ON_UART;
+    if (SPCR & _BV(SPE))
+      on |= MICA2_ON_SPI;
+    if (TWCR & _BV(TWEN))
+      on |= MICA2_ON_TWI;
+    if ((TIMSK & ~TIMER0_INTERRUPTS) || ETIMSK)
+      on |= MICA2_ON_CLOCKED_TIMER;
     if (ADCSRA & _BV(ADEN))
-      return MODE_ADC_NR;
+      on |= MICA2_ON_ADC;
     if ((ASSR & _BV(AS0)) && (TIMSK & TIMER0_INTERRUPTS)) {
+      on |= MICA2_ON_TIMER0;
       if ((uint8_t)(OCR0 - TCNT0) < EXT_STANDBY_T0_THRESHOLD)
-        return MODE_EXT_STANDBY;
-      return MODE_POWER_SAVE;
+        on |= MICA2_ON_TIMER0_DUE;
     }
-    return MODE_POWER_DOWN;
+    mode = mica2_sleep_mode_for(on);
+    return ((mode & 4) ? _BV(SM2) : 0) | ((mode & 2) ? _BV(SM1) : 0) | ((mode & 1) ? _BV(SM0) : 0);
   }
 
   async command void McuSleep.sleep() {

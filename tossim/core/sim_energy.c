@@ -7,6 +7,9 @@ typedef struct {
   uint8_t powered;
   uint8_t radio;
   uint8_t leds;
+  uint8_t on;                      /* wake-up sources (Mica2SleepRule.h) */
+  sim_time_t mode_since;
+  sim_time_t mode_ticks[MICA2_MODES];
   sim_time_t powered_since;
   sim_time_t radio_since;
   sim_time_t leds_since;
@@ -39,6 +42,18 @@ static void close_radio(ledger_t *l, sim_time_t t)
   l->radio_since = t;
 }
 
+static uint8_t mode_of(const ledger_t *l)
+{
+  return mica2_sleep_mode_for(l->on | MICA2_ON_TIMER0);
+}
+
+static void close_mode(ledger_t *l, sim_time_t t)
+{
+  if (l->powered)
+    l->mode_ticks[mode_of(l)] += t - l->mode_since;
+  l->mode_since = t;
+}
+
 static void close_leds(ledger_t *l, sim_time_t t)
 {
   for (int i = 0; i < 3; i++)
@@ -55,12 +70,14 @@ void sim_energy_power(int mote, int on)
     return;
   close_radio(l, t);
   close_leds(l, t);
+  close_mode(l, t);
   if (on) {
     l->powered_since = t;
   } else {
     l->powered_ticks += t - l->powered_since;
     l->radio = SIM_RADIO_OFF;
     l->leds = 0;
+    l->on = 0;
   }
   l->powered = (uint8_t)on;
 }
@@ -81,6 +98,25 @@ void sim_energy_leds(int mote, uint8_t on_mask)
   l->leds = on_mask & 7;
 }
 
+void sim_energy_wake_source(int mote, uint8_t source, int on)
+{
+  ledger_t *l = &ledgers[mote];
+  uint8_t now = on ? (uint8_t)(l->on | source) : (uint8_t)(l->on & ~source);
+  if (now == l->on)
+    return;
+  close_mode(l, sim_time());
+  l->on = now;
+}
+
+static const double mode_ma[MICA2_MODES] = {
+  [MICA2_MODE_IDLE] = SIM_MA_CPU_IDLE,
+  [MICA2_MODE_ADC_NR] = 1.0,
+  [MICA2_MODE_POWER_DOWN] = 0.103,
+  [MICA2_MODE_POWER_SAVE] = SIM_MA_CPU_POWER_SAVE,
+  [MICA2_MODE_STANDBY] = 0.216,
+  [MICA2_MODE_EXT_STANDBY] = 0.223,
+};
+
 void sim_energy_report(int mote, sim_energy_report_t *r)
 {
   ledger_t *l = &ledgers[mote];
@@ -89,6 +125,7 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
 
   close_radio(l, t);
   close_leds(l, t);
+  close_mode(l, t);
   double powered = (double)(l->powered_ticks + (l->powered ? t - l->powered_since : 0)) * tick;
   if (l->powered) {
     l->powered_ticks += t - l->powered_since;
@@ -100,6 +137,15 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
   if (r->cpu_active_s > powered)
     r->cpu_active_s = powered;
   r->cpu_sleep_s = powered - r->cpu_active_s;
+  double moded = 0;
+  for (int i = 0; i < MICA2_MODES; i++)
+    moded += (double)l->mode_ticks[i] * tick;
+  double asleep_share = moded > 0 ? r->cpu_sleep_s / moded : 0;
+  double sleep_j = 0;
+  for (int i = 0; i < MICA2_MODES; i++) {
+    r->cpu_mode_s[i] = (double)l->mode_ticks[i] * tick * asleep_share;
+    sleep_j += r->cpu_mode_s[i] * mode_ma[i];
+  }
   r->radio_off_s = (double)l->radio_ticks[SIM_RADIO_OFF] * tick;
   r->radio_rx_s = (double)l->radio_ticks[SIM_RADIO_RX] * tick;
   r->radio_tx_s = (double)l->radio_ticks[SIM_RADIO_TX] * tick;
@@ -107,7 +153,7 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
     r->led_s[i] = (double)l->led_ticks[i] * tick;
 
   const double v = SIM_VOLTAGE / 1000.0;   /* mA x V x s -> J */
-  r->cpu_j = (r->cpu_active_s * SIM_MA_CPU_ACTIVE + r->cpu_sleep_s * SIM_MA_CPU_SLEEP) * v;
+  r->cpu_j = (r->cpu_active_s * SIM_MA_CPU_ACTIVE + sleep_j) * v;
   r->radio_j = (r->radio_rx_s * SIM_MA_RADIO_RX + r->radio_tx_s * SIM_MA_RADIO_TX) * v;
   r->led_j = (r->led_s[0] + r->led_s[1] + r->led_s[2]) * SIM_MA_LED * v;
   r->total_j = r->cpu_j + r->radio_j + r->led_j;

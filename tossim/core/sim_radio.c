@@ -281,6 +281,8 @@ static void energy_state(int mote)
   radio_t *r = &radios[mote];
   sim_energy_radio(mote, r->mac == MAC_TX ? SIM_RADIO_TX
                          : r->listening ? SIM_RADIO_RX : SIM_RADIO_OFF);
+  /* The CC1000 clocks every byte into the SPI while it listens or sends. */
+  sim_energy_wake_source(mote, MICA2_ON_SPI, r->mac == MAC_TX || r->listening);
 }
 
 static tx_t *tx_alloc(void)

@@ -1,4 +1,5 @@
 #include "sim_serial.h"
+#include "sim_energy.h"
 
 /* UART0 in the simulator: written bytes go to the mote's capture at 57600
  * baud and sendDone comes when the last one has left; injected bytes arrive
@@ -50,8 +51,18 @@ implementation {
     return SUCCESS;
   }
 
-  command error_t StdControl.start() { on = TRUE; return SUCCESS; }
-  command error_t StdControl.stop() { on = FALSE; return SUCCESS; }
+  /* A UART switched on keeps the Mica2 in IDLE between events. */
+  command error_t StdControl.start() {
+    on = TRUE;
+    sim_energy_wake_source(TOS_NODE_ID, MICA2_ON_UART, 1);
+    return SUCCESS;
+  }
+
+  command error_t StdControl.stop() {
+    on = FALSE;
+    sim_energy_wake_source(TOS_NODE_ID, MICA2_ON_UART, 0);
+    return SUCCESS;
+  }
 
   async command error_t UartStream.send(uint8_t* buf, uint16_t len) {
     if (!on)

@@ -35,7 +35,10 @@ class SimError(ValueError):
 class _EnergyReport(ctypes.Structure):
     _fields_ = [(name, ctypes.c_double) for name in (
         "cpu_active_s", "cpu_sleep_s", "radio_rx_s", "radio_tx_s", "radio_off_s",
-        "led0_s", "led1_s", "led2_s", "cpu_j", "radio_j", "led_j", "total_j")]
+        "led0_s", "led1_s", "led2_s", "cpu_j", "radio_j", "led_j", "total_j")] + [
+        ("cpu_%s_s" % mode, ctypes.c_double) for mode in (
+            "idle", "adc_noise_reduction", "power_down", "power_save", "reserved4", "reserved5",
+            "standby", "extended_standby")]
 
 
 class _RadioStats(ctypes.Structure):
