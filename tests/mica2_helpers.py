@@ -106,6 +106,17 @@ def run_firmware(elf, cycles, uart_input=None):
 
 # --- TEP 113, through the project's codec (tools/tinyos/serial.py) -------------------
 
+def parse_motes(stdout):
+    """{id: {name: value}} of a harness's `mote ID NAME: VALUE` lines."""
+    motes = {}
+    for line in stdout.splitlines():
+        key, _, value = line.partition(": ")
+        m = re.fullmatch(r"mote (\d+) (.+)", key)
+        if m:
+            motes.setdefault(int(m.group(1)), {})[m.group(2)] = value
+    return motes
+
+
 def decode_stream(stream):
     """Every good AM frame in a UART capture, as (cycle of its opening flag, dict).
 

@@ -42,17 +42,6 @@ def harness(*args, expect=0):
     return done
 
 
-def parse(stdout):
-    """{id: {name: value}} of the `mote ID NAME: VALUE` lines."""
-    motes = {}
-    for line in stdout.splitlines():
-        key, _, value = line.partition(": ")
-        m = re.fullmatch(r"mote (\d+) (.+)", key)
-        if m:
-            motes.setdefault(int(m.group(1)), {})[m.group(2)] = value
-    return motes
-
-
 def reports(path):
     """RadioCounter's serial reports, in order: (sent, received, last_counter)."""
     with open(path, "rb") as f:
@@ -79,8 +68,8 @@ def register_writes(trace, mote, since, until):
 
 def test_a_mote_booted_late_starts_then(counter, tmp_path):
     args = ["--mote", "1-3=%s" % counter, "--seconds", 4, "--boot-spread", 0.5, "--seed", 3]
-    late = parse(harness(*args, "--boot", "2=2", "--serial-dir", tmp_path).stdout)
-    spread = parse(harness(*args).stdout)
+    late = m2.parse_motes(harness(*args, "--boot", "2=2", "--serial-dir", tmp_path).stdout)
+    spread = m2.parse_motes(harness(*args).stdout)
     assert int(late[2]["boot_cycle"]) == 2 * CPU_HZ
     assert late[2]["boots"] == "1" and late[2]["boot_cycles"] == str(2 * CPU_HZ)
     # its clock is the network's: it ran the last two seconds only
@@ -101,7 +90,7 @@ def test_a_mote_booted_late_starts_then(counter, tmp_path):
 def test_a_rebooted_mote_starts_its_firmware_again(counter, tmp_path):
     done = harness("--mote", "1-2=%s" % counter, "--seconds", 6, "--reboot", "1@2.5",
                    "--serial-dir", tmp_path)
-    motes = parse(done.stdout)
+    motes = m2.parse_motes(done.stdout)
     assert motes[1]["stop"] == "running" and motes[2]["stop"] == "running"
     assert motes[1]["boots"] == "2" and motes[2]["boots"] == "1"
     first, second = [int(c) for c in motes[1]["boot_cycles"].split()]
@@ -132,7 +121,7 @@ def test_a_reboot_programs_the_radio_as_the_first_boot_did(counter, tmp_path):
     MAIN write, 0x3F as before the reset, went unseen.)"""
     trace = tmp_path / "reg.txt"
     done = harness("--mote", "1=%s" % counter, "--seconds", 1, "--reboot", "1@0.6", "--reg-trace", trace)
-    reboot = int(parse(done.stdout)[1]["boot_cycles"].split()[1])
+    reboot = int(m2.parse_motes(done.stdout)[1]["boot_cycles"].split()[1])
     window = 30 * CPU_HZ // 1000
     boot_writes = register_writes(trace, 1, 0, window)
     assert boot_writes and boot_writes[0][1:] == (0x00, 0x3F)
@@ -148,7 +137,7 @@ def test_reboots_at_any_moment_are_no_crash(counter):
     for i in range(1, 61):
         args += ["--reboot", "1@%.6f" % (0.05 * i + 0.000123 * i * i),
                  "--reboot", "2@%.6f" % (0.0517 * i + 0.000071 * i)]
-    motes = parse(harness(*args).stdout)
+    motes = m2.parse_motes(harness(*args).stdout)
     for m in (1, 2):
         assert motes[m]["stop"] == "running" and motes[m]["boots"] == "61"
         assert 0 < int(motes[m]["stack_max_bytes"]) < 200
@@ -181,7 +170,7 @@ def test_dumps_match_the_serial_reports(counter, tmp_path):
     dumps = ["--dump", "1-2=%s" % COUNTER, "--dump", "1-2=%s" % SENT, "--dump", "1-2=%s" % RECEIVED,
              "--dump", "1-2=%s" % LAST_COUNTER, "--dump", "2=TOS_NODE_ID", "--dump", "1=%s" % COUNTER]
     done = harness("--mote", "1-2=%s" % counter, "--seconds", 5.5, "--serial-dir", tmp_path, *dumps)
-    motes = parse(done.stdout)
+    motes = m2.parse_motes(done.stdout)
     for m in (1, 2):
         d = {k[len("dump "):]: bytes.fromhex(v) for k, v in motes[m].items() if k.startswith("dump ")}
         assert list(d) == [COUNTER, SENT, RECEIVED, LAST_COUNTER] + (["TOS_NODE_ID"] if m == 2 else [])
@@ -296,7 +285,7 @@ def lightgrid_boot_s(tmp_path_factory):
     trace = tmp_path_factory.mktemp("boot") / "reg.txt"
     done = harness("--mote", "1=%s" % mote_image, "--seconds", 0.3, "--reboot", "1@0.2", "--reg-trace", trace)
     times = []
-    for boot in (int(c) for c in parse(done.stdout)[1]["boot_cycles"].split()):
+    for boot in (int(c) for c in m2.parse_motes(done.stdout)[1]["boot_cycles"].split()):
         main = [(c, v) for c, a, v in register_writes(trace, 1, boot, boot + CPU_HZ // 10) if a == 0]
         assert main[-1][1] == MAIN_RX, main
         times.append(main[-1][0] / CPU_HZ)

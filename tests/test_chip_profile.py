@@ -10,7 +10,6 @@ a few simulated seconds.
 
 import json
 import os
-import re
 import subprocess
 
 import numpy as np
@@ -47,16 +46,6 @@ def maps(images, tmp_path_factory):
 
 def harness(*args):
     return m2.run([chip.HARNESS] + [str(a) for a in args])
-
-
-def parse(stdout):
-    motes = {}
-    for line in stdout.splitlines():
-        key, _, value = line.partition(": ")
-        m = re.fullmatch(r"mote (\d+) (\w+)", key)
-        if m:
-            motes.setdefault(int(m.group(1)), {})[m.group(2)] = value
-    return motes
 
 
 def sleep_cycles(mote):
@@ -189,7 +178,7 @@ def test_classes_and_sleep_add_up_to_the_cycles(images, maps, tmp_path):
     done = harness("--mote", "1-3=%s" % images["counter"], "--seconds", "3", "--boot-spread", "0.5",
                    "--seed", "4", "--profile", "1-2=%s" % path, "--profile-dir", tmp_path / "p")
     assert done.returncode == 0, done.stderr
-    motes = parse(done.stdout)
+    motes = m2.parse_motes(done.stdout)
     for i in (1, 2):
         m = motes[i]
         classes = m["profile_classes"].split()

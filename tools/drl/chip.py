@@ -216,16 +216,10 @@ def _uleb(b, i):
 
 
 def _sleb(b, i):
-    v = shift = 0
-    while True:
-        x = b[i]
-        i += 1
-        v |= (x & 0x7F) << shift
-        shift += 7
-        if x < 0x80:
-            if x & 0x40:
-                v -= 1 << shift
-            return v, i
+    v, j = _uleb(b, i)
+    if b[j - 1] & 0x40:                  # the sign bit of the last byte
+        v -= 1 << (7 * (j - i))
+    return v, j
 
 
 def _cstr(b, i):
