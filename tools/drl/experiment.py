@@ -84,6 +84,18 @@ ROOM_KIND = 0x80
 ROOM_KINDS = ("beacon", "act", "outcome")
 
 
+def last_traffic_by_kind(traffic):
+    """The last lightgrid_traffic report of each kind: ({learner kind: report},
+    {room kind name: report})."""
+    learner, room = {}, {}
+    for t in traffic:
+        if t["kind"] >= ROOM_KIND:
+            room[ROOM_KINDS[t["kind"] - ROOM_KIND]] = t
+        else:
+            learner[t["kind"]] = t
+    return learner, room
+
+
 def serial_reports(data, status_cls, traffic_cls):
     """Status and traffic records of one mote's serial stream; the corrupt
     frames counted (a simulated stream should have none)."""
@@ -159,12 +171,7 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         final = status[-1] if status else None
         for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
             energy[part] += float(s[key])
-        last_traffic, room_traffic = {}, {}
-        for t in traffic:
-            if t["kind"] >= ROOM_KIND:
-                room_traffic[ROOM_KINDS[t["kind"] - ROOM_KIND]] = t
-            else:
-                last_traffic[t["kind"]] = t
+        last_traffic, room_traffic = last_traffic_by_kind(traffic)
         for kind, t in last_traffic.items():
             k = kinds.setdefault(kind, dict({"kind": kind}, **{f: 0 for f in TRAFFIC_FIELDS}))
             for field in TRAFFIC_FIELDS:

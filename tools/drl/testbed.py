@@ -69,12 +69,7 @@ def mote_reports(data):
     """A LightGrid mote's serial stream: its status reports, the last
     traffic report of each learner kind and of each room kind, its errors."""
     d, corrupt = _decode_all(data)
-    traffic, room = {}, {}
-    for t in d["lightgrid_traffic"]:
-        if t["kind"] >= experiment.ROOM_KIND:
-            room[experiment.ROOM_KINDS[t["kind"] - experiment.ROOM_KIND]] = t
-        else:
-            traffic[t["kind"]] = t
+    traffic, room = experiment.last_traffic_by_kind(d["lightgrid_traffic"])
     return {"status": d["lightgrid_status"], "final": d["lightgrid_status"][-1] if d["lightgrid_status"] else None,
             "traffic": traffic, "room_traffic": room, "errors": d["lightgrid_error"], "corrupt": corrupt}
 
