@@ -26,19 +26,29 @@ implementation {
     TIMER0_INTERRUPTS = _BV(OCIE0) | _BV(TOIE0),
   };
 
+  /* A mode number (Mica2SleepRule.h) as MCUCR's SM bits. */
+  inline uint8_t smBits(uint8_t mode) {
+    return ((mode & 4) ? _BV(SM2) : 0) | ((mode & 2) ? _BV(SM1) : 0) | ((mode & 1) ? _BV(SM0) : 0);
+  }
+
   /* What is on, read from the registers, and the mode the shared rule
    * (Mica2SleepRule.h, which the simulator's energy ledger follows too)
    * picks for it, as MCUCR's SM bits. */
   uint8_t sleepMode() {
-    uint8_t on = 0, mode;
-    if ((UCSR0B & (_BV(RXEN0) | _BV(TXEN0))) || (UCSR1B & (_BV(RXEN1) | _BV(TXEN1))))
-      on |= MICA2_ON_UART;
+    uint8_t on = 0;
+    /* Any one of the IDLE sources decides the mode, so the first one found
+     * ends the search: a listening radio sleeps 2,400 times a second, and
+     * each register read costs it. The SPI comes first for that reason. */
     if (SPCR & _BV(SPE))
-      on |= MICA2_ON_SPI;
-    if (TWCR & _BV(TWEN))
-      on |= MICA2_ON_TWI;
-    if ((TIMSK & ~TIMER0_INTERRUPTS) || ETIMSK)
-      on |= MICA2_ON_CLOCKED_TIMER;
+      on = MICA2_ON_SPI;
+    else if ((UCSR0B & (_BV(RXEN0) | _BV(TXEN0))) || (UCSR1B & (_BV(RXEN1) | _BV(TXEN1))))
+      on = MICA2_ON_UART;
+    else if (TWCR & _BV(TWEN))
+      on = MICA2_ON_TWI;
+    else if ((TIMSK & ~TIMER0_INTERRUPTS) || ETIMSK)
+      on = MICA2_ON_CLOCKED_TIMER;
+    if (on)
+      return smBits(mica2_sleep_mode_for(on));
     if (ADCSRA & _BV(ADEN))
       on |= MICA2_ON_ADC;
     if ((ASSR & _BV(AS0)) && (TIMSK & TIMER0_INTERRUPTS)) {
@@ -46,8 +56,7 @@ implementation {
       if ((uint8_t)(OCR0 - TCNT0) < EXT_STANDBY_T0_THRESHOLD)
         on |= MICA2_ON_TIMER0_DUE;
     }
-    mode = mica2_sleep_mode_for(on);
-    return ((mode & 4) ? _BV(SM2) : 0) | ((mode & 2) ? _BV(SM1) : 0) | ((mode & 1) ? _BV(SM0) : 0);
+    return smBits(mica2_sleep_mode_for(on));
   }
 
   async command void McuSleep.sleep() {

@@ -7,6 +7,14 @@ module SchedulerBasicP @safe() {
   uses interface McuSleep;
 }
 implementation {
+  /* Every task runs through this one function, kept out of line so that the
+   * chip harness can see a task begin (its id in r24) and end (its return):
+   * the handler table of `make mica2 handlers` is measured that way. Four
+   * cycles a task. */
+  void runTask(uint8_t id) __attribute__((noinline)) {
+    signal TaskBasic.runTask[id]();
+  }
+
   command void Scheduler.init() {
     atomic call TaskQueue.init();
   }
@@ -18,7 +26,7 @@ implementation {
         return FALSE;
       id = call TaskQueue.pop();
     }
-    signal TaskBasic.runTask[id]();
+    runTask(id);
     return TRUE;
   }
 
@@ -32,7 +40,7 @@ implementation {
           call McuSleep.sleep();
         id = call TaskQueue.pop();
       }
-      signal TaskBasic.runTask[id]();
+      runTask(id);
     }
   }
 
