@@ -68,7 +68,7 @@ def build_test_firmware():
 
 def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_trace=None,
         boot_spread=None, timing=False, profile=None, profile_dir=None, profile_every=None,
-        boot=None, reboot=None, off=None, dump=None):
+        boot=None, reboot=None, off=None, dump=None, handlers=None):
     """Runs mica2-net with motes ["ID[-ID]=IMAGE", ...] (each booting at a
     random time within boot_spread seconds; all at cycle 0 by default);
     returns its report (a dict, with "per_mote" a list), "exit_status" (1
@@ -91,7 +91,16 @@ def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_t
     from the mote's image): each of them gets "profile", see
     read_profile(), with windows of profile_every binary ms (TMilli's
     1/1024 s; default 10), whose CSV files stay in profile_dir when
-    given."""
+    given.
+
+    handlers, [id or "ID-ID", ...], counts those motes' active CPU cycles by
+    handler (--handlers): each of them gets "handlers", {key: {"runs": n,
+    "cycles": n}} with keys vector_N (spi_rx, spi_tx and spi_other for the
+    SPI's, by the CC1000's mode), task_ID, boot and loop (its runs are the
+    wakeups); their cycles add up to its "cpu_active_cycles"."""
+    extra = _event_args(boot, reboot, off, dump)
+    for ids in handlers or ():
+        extra += ["--handlers", str(ids)]
     if profile:
         with tempfile.TemporaryDirectory() as tmp:
             cmd = _profile_args(motes, profile, tmp)
@@ -100,14 +109,13 @@ def run(motes, seconds, topology=None, loss=None, seed=1, serial_dir=None, spi_t
             if profile_every is not None:
                 cmd += ["--profile-every", str(profile_every)]
             report = _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread,
-                          timing, cmd + _event_args(boot, reboot, off, dump))
+                          timing, cmd + extra)
             for m in report["per_mote"]:
                 if "profile_classes" in m:
                     m["profile"] = read_profile(os.path.join(where, "mote-%d.csv" % m["id"]), m,
                                                 profile_every or 10)
             return report
-    return _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing,
-                _event_args(boot, reboot, off, dump))
+    return _run(motes, seconds, topology, loss, seed, serial_dir, spi_trace, boot_spread, timing, extra)
 
 
 def _event_args(boot, reboot, off, dump):

@@ -9,7 +9,7 @@
  *             [--off ID@S1-S2 ...] [--dump ID[-ID]=SYMBOL ...] [--serial-dir D]
  *             [--spi-trace F] [--reg-trace F] [--led-trace F]
  *             [--profile ID[-ID]=MAP ... [--profile-dir D [--profile-every MS]]]
- *             [--json]
+ *             [--handlers ID[-ID] ...] [--json]
  *
  * Each mote gets its node id patched into the flash image of .data before it
  * starts (the initial values of TOS_NODE_ID and ActiveMessageAddressC__addr,
@@ -71,9 +71,46 @@
  * 1/1024 s, 7200 cycles, the unit of the firmware's periods, so that an
  * iteration is whole windows; default 10). Window k starts at cycle
  * k * MS * 7200 of the network's clock: the first row starts before the
- * mote's boot, the last ends with it. run_loop is made twice, so motes
- * without a map run as before; a profiled mote costs about 12 % more host
- * instructions.
+ * mote's boot, the last ends with it. run_loop is made once for each
+ * combination of --profile and --handlers, both constants in it, each in a
+ * function of its own, so motes with neither run as before; a profiled
+ * mote costs about 12 % more host instructions.
+ *
+ * Handlers (--handlers ID): a mote's active CPU cycles by what the chip
+ * was handling, so that a packet-level simulator can charge each run of a
+ * handler what it costs on the chip. After every instruction its cycles
+ * (the cycle counter's step, less what on_sleep counted as sleep) go to the
+ * handler running when it began, one of:
+ *   vector_N      interrupt vector N, from when simavr takes it (its
+ *                 running_ptr rises; N is the vector on top of its
+ *                 running[] stack) to its reti; a nested interrupt's
+ *                 cycles are the inner one's, not the outer one's. The SPI
+ *                 interrupt (vector 17, SPI_STC) is split by the CC1000's
+ *                 mode when it is taken: spi_rx, spi_tx, or spi_other
+ *   task_ID       a task: every task runs through the firmware's
+ *                 SchedulerBasicP__runTask(uint8_t id) (a local function
+ *                 of the image's symbol table; simavr's PC counts bytes, as
+ *                 the symbol's address does). A run begins when, at depth 0
+ *                 (no interrupt running), the PC is at its entry: ID is r24
+ *                 then; it ends when SP, at depth 0, rises above its value
+ *                 at the entry (the return address was popped). Interrupts
+ *                 during the task count as themselves. A task that calls
+ *                 the function again (runNextTask) counts it as its own.
+ *   boot          the rest at depth 0, from the reset (start-up code,
+ *                 RealMainP's init and Boot.booted) to the first sleep,
+ *                 and again after each --reboot and --off power-up
+ *   loop          the rest at depth 0 after it: the scheduler's loop and
+ *                 McuSleep's code around each sleep.
+ * Sleep is in none, so the handlers add up to cpu_active_cycles exactly.
+ * Each handler that ran is reported as handler_KEY_runs (times entered:
+ * boot's are the boots, loop's the wakeups, the sleeps that ended) and
+ * handler_KEY_cycles, and with --json as "handlers": {"KEY": {"runs": N,
+ * "cycles": N}, ...}. An image without SchedulerBasicP__runTask is an
+ * input error. Per instruction, a handled mote compares the interrupt
+ * depth with the last one and, at depth 0, the PC with the task function's
+ * entry (in a task, SP with the entry's); the cycles are charged only when
+ * the handler changes: about 5 % more host instructions (RadioCounter, two
+ * motes). --profile and --handlers may be given for the same mote.
  *
  * Boots (--boot, --reboot, --off). A mote is held in reset until its boot
  * time: 0, --boot-spread's draw, or --boot ID=S (which leaves the other
@@ -166,6 +203,9 @@
 #define PROFILE_NAME_MAX 40
 #define PROFILE_NEST 64			/* simavr's nested-interrupt stack */
 #define PROFILE_PATH_MAX 4096		/* D/mote-ID.csv, with its 0 */
+#define HANDLER_VECTORS 64		/* simavr's vector table and running[] stack */
+#define SPI_VECTOR 17			/* SPI_STC_vect on the ATmega128 */
+#define RUN_TASK_SYMBOL "SchedulerBasicP__runTask"
 
 /* ATmega128 data-space addresses */
 #define A_SPCR 0x2D
@@ -194,6 +234,7 @@ struct image {
 	uint16_t static_end;		/* end of .data, .bss and .noinit: _end */
 	int uses_heap;			/* malloc's heap starts at _end */
 	uint32_t code_end;
+	int32_t task_entry;		/* --handlers: RUN_TASK_SYMBOL's address, -1: not looked up */
 };
 
 struct mote {
@@ -253,6 +294,7 @@ struct mote {
 	int ndumps;
 
 	struct profile *prof;		/* --profile: NULL when not profiled */
+	struct handlers *hand;		/* --handlers: NULL when not counted */
 };
 
 /* A reset (--reboot) or a power cycle (--off S1-S2: off at S1, on at S2). */
@@ -292,6 +334,31 @@ struct profile {
 	uint64_t total[PROFILE_MAX_CLASSES + 1];
 	FILE *csv;
 };
+
+/* A handler (--handlers): an index of runs[] and cycles[]. */
+enum {
+	HK_BOOT, HK_LOOP,
+	HK_VECTOR,			/* + the vector number (not SPI_VECTOR's) */
+	HK_SPI_RX = HK_VECTOR + HANDLER_VECTORS, HK_SPI_TX, HK_SPI_OTHER,
+	HK_TASK,			/* + the task id */
+	HK_COUNT = HK_TASK + 256
+};
+
+/* Cycles by handler of one mote. */
+struct handlers {
+	uint32_t task_entry;		/* RUN_TASK_SYMBOL's entry: a byte address, as simavr's PC */
+	uint16_t task;			/* the task running at depth 0 (HK_TASK + id), 0: none */
+	uint16_t task_sp;		/* SP at its entry */
+	uint16_t base;			/* depth 0 outside a task: HK_BOOT, after the first sleep HK_LOOP */
+	uint16_t cur;			/* the handler charged now ... */
+	uint64_t since;			/* ... since this cycle */
+	uint8_t depth;			/* interrupts nested (simavr's running_ptr) */
+	uint16_t expect;		/* depth while the CPU runs; HK_UNSURE after a sleep */
+	int state;			/* simavr's CPU state after the last instruction */
+	uint16_t nest[HANDLER_VECTORS];	/* the handler of each of them */
+	uint64_t runs[HK_COUNT], cycles[HK_COUNT];
+};
+#define HK_UNSURE 0xFFFF			/* no depth: the next instruction takes the slow path */
 
 static struct {
 	struct mote motes[MAX_MOTES];
@@ -377,6 +444,12 @@ static void help(void)
 	       "                      its first cycle, the cycles of each class, then asleep\n"
 	       "  --profile-every MS  the windows' length in binary milliseconds, as TMilli counts\n"
 	       "                      them (1/1024 s, %llu cycles; default 10)\n"
+	       "  --handlers ID       count mote ID's active CPU cycles by handler: each interrupt\n"
+	       "                      vector (vector_N; the SPI's by the CC1000's mode: spi_rx,\n"
+	       "                      spi_tx, spi_other), each task (task_ID, a run of the image's\n"
+	       "                      %s), and the rest: boot until the first\n"
+	       "                      sleep, loop after; reports `handler_KEY_runs` (loop's: the\n"
+	       "                      wakeups) and `handler_KEY_cycles`; ID-ID for a range; repeatable\n"
 	       "  --json              print one JSON document instead of `name: value` lines\n"
 	       "  --timing            print the wall time of the simulation on stderr\n"
 	       "  -h, --help          this text\n"
@@ -384,7 +457,7 @@ static void help(void)
 	       "is reported with its cycle and PC and stops; the others run on; exit status 1.\n"
 	       "Input errors are one line on stderr and exit status 2.\n",
 	       prog, (unsigned long long)CPU_HZ, MAX_MOTES, CH_DEFAULT_GAIN_DBM, CH_DEFAULT_GAIN_DBM,
-	       CH_SENSITIVITY_DBM, (unsigned long long)CYCLES_PER_BINARY_MS);
+	       CH_SENSITIVITY_DBM, (unsigned long long)CYCLES_PER_BINARY_MS, RUN_TASK_SYMBOL);
 }
 
 /* ---- images ------------------------------------------------------------------ */
@@ -479,6 +552,7 @@ static void load_image(struct image *im)
 		input_error("image %s is not a readable ELF file", im->path);
 	im->code_end = 0;
 	im->uses_heap = 0;
+	im->task_entry = -1;
 	while ((scn = elf_nextscn(e, scn)) != NULL) {
 		const char *name;
 		if (!gelf_getshdr(scn, &sh))
@@ -905,6 +979,12 @@ static void on_sleep(avr_t *avr, avr_cycle_count_t how_long)
 		mo->prof->sleep_at = avr->cycle;
 		mo->prof->sleep_len = 1 + how_long;
 	}
+	if (mo->hand) {
+		/* the handler is charged its time since it began: the sleep is
+		 * taken off here, and the next instruction looks again */
+		mo->hand->cycles[mo->hand->cur] -= 1 + how_long;
+		mo->hand->expect = HK_UNSURE;
+	}
 }
 
 static void led_update(struct mote *mo)
@@ -1270,9 +1350,77 @@ static uint8_t profile_nest(struct profile *p, uint8_t depth, uint8_t cur)
 	return cur;
 }
 
-/* run_to's loop, made twice: profiled is a constant, so the motes without
- * a profile run the loop they always did. */
-static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint64_t B, const int profiled)
+/* The handler that the next instruction's cycles go to. */
+static inline void handler_now(struct handlers *h)
+{
+	if (h->depth)
+		h->cur = h->nest[h->depth - 1];
+	else
+		h->cur = h->task ? h->task : h->base;
+}
+
+/* The current handler's cycles up to now (less the sleep on_sleep took
+ * off): charged whenever the handler changes, so not per instruction. */
+static inline void handlers_charge(struct mote *mo)
+{
+	struct handlers *h = mo->hand;
+	h->cycles[h->cur] += mo->avr->cycle - h->since;
+	h->since = mo->avr->cycle;
+}
+
+/* The mote (re)boots: boot's run begins (at its first boot, each --reboot
+ * and each power-up of --off). */
+static void handlers_boot(struct mote *mo)
+{
+	struct handlers *h = mo->hand;
+	handlers_charge(mo);
+	h->task = 0;
+	h->depth = 0;
+	h->base = HK_BOOT;
+	h->state = mo->avr->state;
+	h->expect = HK_UNSURE;
+	h->runs[HK_BOOT]++;
+	handler_now(h);
+}
+
+/* After an instruction that took an interrupt or left one (simavr's
+ * running_ptr moved to depth), or that slept, or the next one: the handler
+ * charged from now. */
+static __attribute__((noinline)) void handlers_moved(struct mote *mo, uint8_t depth)
+{
+	struct handlers *h = mo->hand;
+	avr_t *avr = mo->avr;
+	handlers_charge(mo);
+	if (avr->state != h->state) {
+		if (avr->state == cpu_Sleeping)
+			h->base = HK_LOOP;		/* the first sleep ends the boot */
+		else if (h->state == cpu_Sleeping && avr->state == cpu_Running)
+			h->runs[HK_LOOP]++;		/* a wakeup */
+		h->state = avr->state;
+	}
+	if (depth > HANDLER_VECTORS)
+		depth = HANDLER_VECTORS;
+	while (h->depth < depth) {
+		/* taken: the vector on top of simavr's stack of those running */
+		const avr_int_vector_t *v = avr->interrupts.running[h->depth];
+		uint16_t key;
+		if (v->vector != SPI_VECTOR)
+			key = HK_VECTOR + (v->vector & (HANDLER_VECTORS - 1));
+		else
+			key = mo->cc.mode == CC_MODE_RX ? HK_SPI_RX : mo->cc.mode == CC_MODE_TX ? HK_SPI_TX :
+			      HK_SPI_OTHER;
+		h->nest[h->depth++] = key;
+		h->runs[key]++;
+	}
+	h->depth = depth;			/* or left, by its reti */
+	h->expect = avr->state == cpu_Running ? depth : HK_UNSURE;
+	handler_now(h);
+}
+
+/* run_to's loop, made once for each of profiled and handled, constants
+ * here, so the motes with neither run the loop they always did. */
+static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint64_t B, const int profiled,
+							   const int handled)
 {
 	avr_t *avr = mo->avr;
 	const struct image *im = mo->image;
@@ -1282,6 +1430,8 @@ static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint
 	const uint8_t *cls = profiled ? p->map->cls : NULL;
 	uint8_t cur = profiled ? p->cur : 0;
 	uint64_t win_end = profiled ? p->win_end : 0;
+	struct handlers *h = handled ? mo->hand : NULL;
+	uint32_t task_entry = handled ? h->task_entry : 0;
 
 	while (avr->cycle < B) {
 		int state;
@@ -1314,6 +1464,30 @@ static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint
 			p->cur = cur;
 		} else {
 			avr->run(avr);
+		}
+		if (handled) {
+			/* The instruction's cycles go to the handler it began in: a
+			 * handler is charged its cycles when the next one begins. */
+			uint8_t depth = avr->interrupts.running_ptr;
+			if (depth != h->expect)
+				handlers_moved(mo, depth);
+			if (!depth) {
+				if (!h->task) {
+					if (avr->pc == task_entry) {
+						/* a task begins: its id in r24 */
+						handlers_charge(mo);
+						h->task = HK_TASK + avr->data[24];
+						h->task_sp = (uint16_t)(avr->data[A_SPL] | avr->data[A_SPH] << 8);
+						h->runs[h->task]++;
+						h->cur = h->task;
+					}
+				} else if ((uint16_t)(avr->data[A_SPL] | avr->data[A_SPH] << 8) > h->task_sp) {
+					/* ... and returned */
+					handlers_charge(mo);
+					h->task = 0;
+					h->cur = h->base;
+				}
+			}
 		}
 		state = avr->state;
 		if (state == cpu_Crashed) {
@@ -1363,6 +1537,26 @@ static inline __attribute__((always_inline)) void run_loop(struct mote *mo, uint
 			  im->static_end);
 }
 
+/* Each loop a function of its own, so that the compiler gives each its
+ * registers. */
+static __attribute__((noinline)) void run_plain(struct mote *mo, uint64_t B)
+{
+	run_loop(mo, B, 0, 0);
+}
+
+static __attribute__((noinline)) void run_profiled(struct mote *mo, uint64_t B)
+{
+	run_loop(mo, B, 1, 0);
+}
+
+static __attribute__((noinline)) void run_handled(struct mote *mo, uint64_t B)
+{
+	if (mo->prof)
+		run_loop(mo, B, 1, 1);
+	else
+		run_loop(mo, B, 0, 1);
+}
+
 static void run_to(struct mote *mo, uint64_t B)
 {
 	avr_t *avr = mo->avr;
@@ -1371,10 +1565,12 @@ static void run_to(struct mote *mo, uint64_t B)
 	simavr_error[0] = 0;
 	if (avr->cycle < B)
 		avr_cycle_timer_register(avr, B - avr->cycle, step_end, mo);
-	if (mo->prof)
-		run_loop(mo, B, 1);
+	if (mo->hand)
+		run_handled(mo, B);
+	else if (mo->prof)
+		run_profiled(mo, B);
 	else
-		run_loop(mo, B, 0);
+		run_plain(mo, B);
 }
 
 static void finish_mote(struct mote *mo)
@@ -1389,6 +1585,8 @@ static void finish_mote(struct mote *mo)
 		fclose(mo->serial);
 	if (mo->prof)
 		profile_close(mo);
+	if (mo->hand)
+		handlers_charge(mo);	/* up to the end, or to where the mote stopped */
 }
 
 /* The deepest stack since RAM was last painted (before the boot, and at
@@ -1442,6 +1640,8 @@ static void reset_mcu(struct mote *mo)
 		mo->prof->depth = 0;
 		mo->prof->sleep_len = 0;
 	}
+	if (mo->hand)
+		handlers_boot(mo);
 	cc_mcu_reset(&mo->cc);
 	drive_input(mo, 'D', 1 << 7, -1, mo->pd7);
 	drive_input(mo, 'A', 1 << 6, mo->cc.lock, mo->pa6);
@@ -1465,6 +1665,8 @@ static void power_off(struct mote *mo)
 	mo->powered = 0;
 	mo->off_since = now;
 	mo->had_off = 1;
+	if (mo->hand)
+		handlers_charge(mo);	/* up to now: the time off is in no handler */
 }
 
 /* ... and ends at cycle `at`: SRAM lost its contents, so all of it is
@@ -1481,6 +1683,8 @@ static void power_on(struct mote *mo, uint64_t at)
 	for (unsigned a = 0x100; a <= RAMEND; a++)
 		avr->data[a] = STACK_PAINT;
 	avr->cycle = at;
+	if (mo->hand)
+		mo->hand->since = at;
 	mo->powered = 1;
 	reset_mcu(mo);
 }
@@ -1633,6 +1837,71 @@ static void out_dumps(const struct mote *mo)
 	}
 }
 
+/* A handler's name: boot, loop, vector_N, spi_rx, spi_tx, spi_other, task_ID. */
+static void handler_name(char *buf, size_t n, int key)
+{
+	static const char *const fixed[] = { "boot", "loop" }, *const spi[] = { "spi_rx", "spi_tx", "spi_other" };
+	if (key < HK_VECTOR)
+		snprintf(buf, n, "%s", fixed[key]);
+	else if (key < HK_SPI_RX)
+		snprintf(buf, n, "vector_%d", key - HK_VECTOR);
+	else if (key < HK_TASK)
+		snprintf(buf, n, "%s", spi[key - HK_SPI_RX]);
+	else
+		snprintf(buf, n, "task_%d", key - HK_TASK);
+}
+
+/* --handlers: `handler_KEY_runs` and `handler_KEY_cycles` lines, or
+ * "handlers": {"KEY": {"runs": N, "cycles": N}, ...}, for each handler that
+ * ran: boot, loop, the vectors in their order (the SPI's in its place),
+ * the tasks by id. */
+static void out_handlers(const struct handlers *h)
+{
+	static int order[HK_COUNT];
+	int n = 0;
+	char key[32], name[64];
+	order[n++] = HK_BOOT;
+	order[n++] = HK_LOOP;
+	for (int v = 0; v < HANDLER_VECTORS; v++) {
+		if (v != SPI_VECTOR) {
+			order[n++] = HK_VECTOR + v;
+			continue;
+		}
+		order[n++] = HK_SPI_RX;
+		order[n++] = HK_SPI_TX;
+		order[n++] = HK_SPI_OTHER;
+	}
+	for (int t = 0; t < 256; t++)
+		order[n++] = HK_TASK + t;
+	if (json) {
+		out_key("handlers");
+		printf("{");
+		json_first = 1;
+		for (int i = 0; i < n; i++) {
+			int k = order[i];
+			if (!h->runs[k] && !h->cycles[k])
+				continue;
+			handler_name(key, sizeof(key), k);
+			printf("%s\n    \"%s\": {\"runs\": %" PRIu64 ", \"cycles\": %" PRIu64 "}", json_first ? "" : ",",
+			       key, h->runs[k], h->cycles[k]);
+			json_first = 0;
+		}
+		printf("\n   }");
+		json_first = 0;
+		return;
+	}
+	for (int i = 0; i < n; i++) {
+		int k = order[i];
+		if (!h->runs[k] && !h->cycles[k])
+			continue;
+		handler_name(key, sizeof(key), k);
+		snprintf(name, sizeof(name), "handler_%s_runs", key);
+		out_u64(name, h->runs[k]);
+		snprintf(name, sizeof(name), "handler_%s_cycles", key);
+		out_u64(name, h->cycles[k]);
+	}
+}
+
 static void report_mote(const struct mote *mo)
 {
 	const struct ch_stats *st = ch_stats(net.ch, mo->index);
@@ -1690,6 +1959,8 @@ static void report_mote(const struct mote *mo)
 			out_u64(name, mo->prof->total[c]);
 		}
 	}
+	if (mo->hand)
+		out_handlers(mo->hand);
 	for (int i = 0; i < CC_NMODES; i++) {
 		snprintf(name, sizeof(name), "radio_%s_cycles", cc_mode_names[i]);
 		out_u64(name, cc->mode_cycles[i]);
@@ -1886,7 +2157,7 @@ static unsigned load_topology(const char *path)
 	return first_loss;
 }
 
-/* ---- --boot, --reboot, --off, --dump ----------------------------------- */
+/* ---- --boot, --reboot, --off, --dump, --handlers ------------------------ */
 
 #define SYMBOL_MAX 256
 
@@ -2037,18 +2308,17 @@ static void check_events(struct mote *mo)
 	}
 }
 
-/* The data-space address and size of a variable of the image: an object of
- * its symbol table in RAM (.data, .bss, .noinit). */
-static void find_variable(const struct image *im, const char *value, const char *symbol, struct dump *d)
+/* The symbol of the image's symbol table named symbol, and the name of its
+ * section in section[n] ("" for none); 0 when the image has no such symbol. */
+static int image_symbol(const struct image *im, const char *symbol, GElf_Sym *found, char *section, size_t n)
 {
 	int fd = open(im->path, O_RDONLY);
 	Elf *e;
 	Elf_Scn *scn = NULL;
 	size_t shstrndx;
 	GElf_Shdr sh;
-	GElf_Sym found;
 	int have = 0;
-	const char *section = NULL;
+	section[0] = 0;
 	if (fd < 0)
 		input_error("cannot read image %s: %s", im->path, strerror(errno));
 	e = elf_begin(fd, ELF_C_READ, NULL);
@@ -2067,32 +2337,64 @@ static void find_variable(const struct image *im, const char *value, const char 
 			if (!gelf_getsym(syms, (int)i, &s) || !(sn = elf_strptr(e, sh.sh_link, s.st_name)))
 				continue;
 			if (strcmp(sn, symbol) == 0) {
-				found = s;
+				*found = s;
 				have = 1;
 				break;
 			}
 		}
 	}
-	if (!have)
-		input_error("--dump %s: image %s has no symbol '%s'", value, im->path, symbol);
-	if (found.st_shndx != SHN_UNDEF && found.st_shndx < SHN_LORESERVE) {
-		Elf_Scn *in = elf_getscn(e, found.st_shndx);
-		if (in && gelf_getshdr(in, &sh))
-			section = elf_strptr(e, shstrndx, sh.sh_name);
+	if (have && found->st_shndx != SHN_UNDEF && found->st_shndx < SHN_LORESERVE) {
+		Elf_Scn *in = elf_getscn(e, found->st_shndx);
+		const char *name;
+		if (in && gelf_getshdr(in, &sh) && (name = elf_strptr(e, shstrndx, sh.sh_name)))
+			snprintf(section, n, "%s", name);
 	}
-	if (GELF_ST_TYPE(found.st_info) != STT_OBJECT || found.st_size == 0 || !section ||
+	elf_end(e);
+	close(fd);
+	return have;
+}
+
+/* The data-space address and size of a variable of the image: an object of
+ * its symbol table in RAM (.data, .bss, .noinit). */
+static void find_variable(const struct image *im, const char *value, const char *symbol, struct dump *d)
+{
+	GElf_Sym found;
+	char section[64];
+	if (!image_symbol(im, symbol, &found, section, sizeof(section)))
+		input_error("--dump %s: image %s has no symbol '%s'", value, im->path, symbol);
+	if (GELF_ST_TYPE(found.st_info) != STT_OBJECT || found.st_size == 0 || !section[0] ||
 	    found.st_value < 0x800100 || found.st_value + found.st_size > 0x800000 + RAMEND + 1)
 		input_error("--dump %s: '%s' in %s is not a variable in RAM (an object of .data, .bss or "
 			    ".noinit, with a size): %s%s, size %" PRIu64 ", address 0x%06" PRIx64, value, symbol,
 			    im->path, GELF_ST_TYPE(found.st_info) == STT_FUNC ? "a function" :
 			    GELF_ST_TYPE(found.st_info) == STT_OBJECT ? "an object" : "a symbol",
-			    section ? (strcmp(section, ".text") == 0 ? " in .text" : "") : " with no section",
+			    section[0] ? (strcmp(section, ".text") == 0 ? " in .text" : "") : " with no section",
 			    (uint64_t)found.st_size, (uint64_t)found.st_value);
 	d->symbol = symbol;
 	d->addr = (uint16_t)(found.st_value - 0x800000);
 	d->size = (uint16_t)found.st_size;
-	elf_end(e);
-	close(fd);
+}
+
+/* The entry of the image's task runner (--handlers): RUN_TASK_SYMBOL, a
+ * function of .text; its byte address is simavr's PC there. */
+static uint32_t find_task_entry(struct image *im, const char *value)
+{
+	GElf_Sym found;
+	char section[64];
+	if (im->task_entry >= 0)
+		return (uint32_t)im->task_entry;
+	if (!image_symbol(im, RUN_TASK_SYMBOL, &found, section, sizeof(section)))
+		input_error("--handlers %s: image %s has no symbol '%s' (the function of "
+			    "tos/system/SchedulerBasicP.nc that runs every task): no TinyOS scheduler?", value,
+			    im->path, RUN_TASK_SYMBOL);
+	if (GELF_ST_TYPE(found.st_info) != STT_FUNC || strcmp(section, ".text") != 0 ||
+	    found.st_value >= im->code_end || (found.st_value & 1))
+		input_error("--handlers %s: '%s' in %s is not a function in .text (%s, section %s, "
+			    "address 0x%06" PRIx64 ")", value, RUN_TASK_SYMBOL, im->path,
+			    GELF_ST_TYPE(found.st_info) == STT_OBJECT ? "an object" : "a symbol",
+			    section[0] ? section : "none", (uint64_t)found.st_value);
+	im->task_entry = (int32_t)found.st_value;
+	return (uint32_t)im->task_entry;
 }
 
 /* --dump ID[-ID]=SYMBOL */
@@ -2116,6 +2418,32 @@ static void parse_dump(const char *v)
 			out_of_memory();
 		p[mo->ndumps++] = d;
 		mo->dumps = p;
+	}
+}
+
+/* --handlers ID[-ID] */
+static void parse_handlers(const char *v)
+{
+	const char *dash = strchr(v, '-');
+	unsigned lo, hi;
+	if (!*v)
+		usage_error("--handlers needs ID or ID-ID, not '%s'", v);
+	if (dash) {
+		lo = parse_id("--handlers", v, (size_t)(dash - v), v);
+		hi = parse_id("--handlers", dash + 1, strlen(dash + 1), v);
+		if (hi < lo)
+			usage_error("--handlers %s: the range %u-%u is empty", v, lo, hi);
+	} else {
+		lo = hi = parse_id("--handlers", v, strlen(v), v);
+	}
+	for (unsigned id = lo; id <= hi; id++) {
+		struct mote *mo = option_mote("--handlers", v, id);
+		uint32_t entry = find_task_entry(mo->image, v);
+		if (mo->hand)
+			continue;	/* named twice */
+		if (!(mo->hand = calloc(1, sizeof(*mo->hand))))
+			out_of_memory();
+		mo->hand->task_entry = entry;
 	}
 }
 
@@ -2154,7 +2482,7 @@ int main(int argc, char **argv)
 	FILE *trace = NULL;
 	uint16_t ids[MAX_MOTES];
 	double start;
-	struct optlist boots = { 0 }, reboots = { 0 }, offs = { 0 }, dumps = { 0 };
+	struct optlist boots = { 0 }, reboots = { 0 }, offs = { 0 }, dumps = { 0 }, handlers = { 0 };
 
 	for (int i = 1; i < argc; i++) {
 		const char *a = argv[i], *v = NULL;
@@ -2179,7 +2507,7 @@ int main(int argc, char **argv)
 		    strcmp(a, "--led-trace") != 0 && strcmp(a, "--profile") != 0 &&
 		    strcmp(a, "--profile-dir") != 0 && strcmp(a, "--profile-every") != 0 &&
 		    strcmp(a, "--boot-spread") != 0 && strcmp(a, "--boot") != 0 && strcmp(a, "--reboot") != 0 &&
-		    strcmp(a, "--off") != 0 && strcmp(a, "--dump") != 0)
+		    strcmp(a, "--off") != 0 && strcmp(a, "--dump") != 0 && strcmp(a, "--handlers") != 0)
 			usage_error(a[0] == '-' ? "unknown option %s" : "unexpected argument '%s'", a);
 		if (i + 1 >= argc)
 			usage_error("option %s needs a value", a);
@@ -2220,6 +2548,8 @@ int main(int argc, char **argv)
 			optlist_add(&offs, v);
 		} else if (strcmp(a, "--dump") == 0) {
 			optlist_add(&dumps, v);
+		} else if (strcmp(a, "--handlers") == 0) {
+			optlist_add(&handlers, v);
 		} else if (strcmp(a, "--serial-dir") == 0) {
 			serial_dir = v;
 		} else if (strcmp(a, "--spi-trace") == 0) {
@@ -2293,7 +2623,7 @@ int main(int argc, char **argv)
 			net.motes[i].boot_cycle = (uint64_t)(boot_random(&rng) * boot_spread * (double)CPU_HZ);
 		}
 	}
-	/* --boot, --reboot, --off (in cycles of the run), --dump */
+	/* --boot, --reboot, --off (in cycles of the run), --dump, --handlers */
 	net.boot_spread = boot_spread;
 	net.limit = (uint64_t)llround(seconds * (double)CPU_HZ);
 	for (int k = 0; k < boots.n; k++)
@@ -2306,6 +2636,8 @@ int main(int argc, char **argv)
 		check_events(&net.motes[i]);
 	for (int k = 0; k < dumps.n; k++)
 		parse_dump(dumps.v[k]);
+	for (int k = 0; k < handlers.n; k++)
+		parse_handlers(handlers.v[k]);
 
 	if (spi_trace && !(trace = fopen(spi_trace, "w")))
 		input_error("cannot write %s: %s", spi_trace, strerror(errno));
@@ -2340,6 +2672,13 @@ int main(int argc, char **argv)
 		ch_set_loss_all(net.ch, loss);
 	for (int i = 0; i < net.n; i++)
 		setup_mote(&net.motes[i], serial_dir);
+	for (int i = 0; i < net.n; i++) {
+		struct mote *mo = &net.motes[i];
+		if (mo->hand) {
+			mo->hand->since = mo->avr->cycle;	/* its boot */
+			handlers_boot(mo);
+		}
+	}
 	if (profile_dir) {
 		struct stat sb;
 		if (strlen(profile_dir) + sizeof("/mote-65534.csv") > PROFILE_PATH_MAX)
