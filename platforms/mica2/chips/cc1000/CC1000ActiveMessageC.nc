@@ -25,7 +25,8 @@ implementation {
   components CC1000ActiveMessageP as AM, CC1000CsmaP as Csma, CC1000SendReceiveP as Engine,
     CC1000ControlP as Control, CC1000SquelchP as Squelch,
     HplCC1000P, HplCC1000SpiP, HplCC1000RssiP, BusyWaitMicroC,
-    new AMHeaderP(TRUE) as Header, RandomC, new TimerMilliC() as SquelchTimer,
+    new AMHeaderP(TRUE) as Header, new RandomMlcgP() as BackoffRandom,
+    new TimerMilliC() as SquelchTimer,
     ActiveMessageAddressC, MainC;
 
   enum {
@@ -46,6 +47,10 @@ implementation {
   MainC.SoftwareInit -> Engine;
   MainC.SoftwareInit -> Squelch;
   MainC.SoftwareInit -> Csma;
+  /* The backoffs draw from a generator of their own: the application's
+   * RandomC sequence (a learner's exploration) then does not depend on its
+   * radio traffic, as in the simulator, whose MAC draws from the model. */
+  MainC.SoftwareInit -> BackoffRandom;
 
   AM.SubSend -> Engine;
   AM.SubReceive -> Engine;
@@ -56,7 +61,7 @@ implementation {
   Csma.ByteRadio -> Engine;
   Csma.CC1000Control -> Control;
   Csma.CC1000Squelch -> Squelch;
-  Csma.Random -> RandomC;
+  Csma.Random -> BackoffRandom;
   Csma.SquelchTimer -> SquelchTimer;
   Csma.BusyWait -> BusyWaitMicroC;
   Csma.RssiChannel -> HplCC1000RssiP.Rssi[RSSI_CHANNEL];
