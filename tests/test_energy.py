@@ -1,7 +1,10 @@
 """The per-mote energy ledger against the Mica2 currents of platform.md 2.1."""
 
+import math
+import re
+
 import pytest
-from TOSSIM import Tossim
+from TOSSIM import SimError, Tossim
 
 V = 3.0
 MA_RX, MA_TX, MA_LED, MA_CPU, MA_IDLE, MA_SAVE = 7.03, 8.47, 2.2, 8.0, 3.2, 0.110
@@ -18,23 +21,76 @@ def test_radio_on_for_t_seconds_costs_current_times_3v_times_t(sim_app):
     assert e["radio_j"] == pytest.approx(MA_RX / 1000 * V * e["radio_rx_s"], rel=1e-12)
 
 
-def test_leds_and_cpu_are_charged(sim_app):
+def charges(tmp_path, lines, name="charges.tsv"):
+    path = tmp_path / name
+    path.write_text("# simulator charge table 1\n" + "".join(l + "\n" for l in lines))
+    return str(path)
+
+
+def test_leds_and_cpu_are_charged(sim_app, tmp_path):
     t = Tossim([], app=sim_app("tests/TestEnergy"), motes=1)
+    t.loadCharges(charges(tmp_path, ["unit boot 73728", "unit second_rx 368640"]))
     t.getNode(0).bootAtTime(0)
     t.runFor(30)
     e = t.getNode(0).energy()
     assert e["led0_s"] == pytest.approx(2.0, abs=2e-3)     # Led0 lit for 2048 binary ms
     assert e["led1_s"] == e["led2_s"] == 0
     assert e["led_j"] == pytest.approx(MA_LED / 1000 * V * e["led0_s"], rel=1e-12)
+    # One boot at 10 ms of CPU, and 50 ms of CPU a second of listening.
+    assert e["cpu_cycles"] == pytest.approx(73728 + 368640 * e["radio_rx_s"], rel=1e-12)
+    assert e["cpu_active_s"] == pytest.approx(0.01 + 0.05 * e["radio_rx_s"], rel=1e-12)
     assert e["cpu_active_s"] + e["cpu_sleep_s"] == pytest.approx(30.0, rel=1e-12)
     # Asleep: IDLE while the radio listens (the CC1000 clocks bytes into the
     # SPI), POWER_SAVE otherwise; TestEnergy has no serial port on.
     assert e["cpu_idle_s"] + e["cpu_power_save_s"] == pytest.approx(e["cpu_sleep_s"], rel=1e-12)
-    assert e["cpu_idle_s"] == pytest.approx(e["radio_rx_s"] + e["radio_tx_s"], rel=2e-3)
+    # (the active time is taken from the modes in proportion to their time)
+    assert e["cpu_idle_s"] == pytest.approx((e["radio_rx_s"] + e["radio_tx_s"]) * e["cpu_sleep_s"] / 30, rel=2e-3)
     assert e["cpu_j"] == pytest.approx(
         (MA_CPU * e["cpu_active_s"] + MA_IDLE * e["cpu_idle_s"] + MA_SAVE * e["cpu_power_save_s"])
         / 1000 * V, rel=1e-12)
     assert e["total_j"] == pytest.approx(e["cpu_j"] + e["radio_j"] + e["led_j"], rel=1e-12)
+
+
+def test_tasks_are_charged_by_id_and_unmeasured_ones_counted(sim_app, tmp_path):
+    # Blink: a 250 ms timer, each fire one run of each of the timer's two
+    # tasks (ids 0 and 1) and one alarm.
+    t = Tossim([], app=sim_app("Blink"), motes=1)
+    t.loadCharges(charges(tmp_path, ["task 0 1000", "task 1 -1"]))
+    t.getNode(0).bootAtTime(0)
+    t.runFor(10)
+    e = t.getNode(0).energy()
+    fires = e["cpu_cycles"] / 1000
+    assert fires == int(fires) and 39 <= fires <= 41
+    assert fires <= e["uncharged_runs"] <= fires + 1   # (the timer's first start runs task 1 too)
+    t = Tossim([], app=sim_app("Blink"), motes=1)
+    t.loadCharges(charges(tmp_path, ["unit alarm 500"], "alarm.tsv"))
+    t.getNode(0).bootAtTime(0)
+    t.runFor(10)
+    assert t.getNode(0).energy()["cpu_cycles"] == 500 * fires
+
+
+def test_without_charges_the_cpu_is_unknown(sim_app, tmp_path):
+    t = Tossim([], app=sim_app("Blink"), motes=1)
+    t.getNode(0).bootAtTime(0)
+    t.runFor(2)
+    e = t.getNode(0).energy()
+    assert math.isnan(e["cpu_active_s"]) and math.isnan(e["cpu_j"]) and math.isnan(e["total_j"])
+    assert e["led_j"] > 0
+
+
+@pytest.mark.parametrize("lines, message", [
+    (["unit warp 5"], "no such unit: 'unit warp 5'"),
+    (["task 300 5"], "no such task id"),
+    (["unit alarm"], "not 'unit NAME CYCLES'"),
+    (["unit alarm -1"], "a unit's cycles are measured"),
+])
+def test_a_bad_charge_table_is_refused_naming_the_line(sim_app, tmp_path, lines, message):
+    t = Tossim([], app=sim_app("Blink"), motes=1)
+    with pytest.raises(SimError, match="line 2: " + re.escape(message)):
+        t.loadCharges(charges(tmp_path, lines))
+    (tmp_path / "plain.txt").write_text("unit alarm 5\n")
+    with pytest.raises(SimError, match="not a charge table"):
+        t.loadCharges(str(tmp_path / "plain.txt"))
 
 
 def test_transmitting_is_charged_at_the_tx_current(sim_app):
@@ -54,10 +110,11 @@ def test_transmitting_is_charged_at_the_tx_current(sim_app):
     assert e["radio_rx_s"] + e["radio_tx_s"] == pytest.approx(20 - 2.2e-3 - 1e-7, abs=1e-6)
 
 
-def test_a_uart_switched_on_keeps_the_cpu_in_idle(sim_app):
+def test_a_uart_switched_on_keeps_the_cpu_in_idle(sim_app, tmp_path):
     # SerialCounter starts its serial port at boot and never stops it: the
     # Mica2 then idles between events (Mica2SleepRule.h), as on the chip.
     t = Tossim([], app=sim_app("tests/SerialCounter"), motes=1)
+    t.loadCharges(charges(tmp_path, ["unit uart_tx_byte 300"]))
     t.getNode(0).bootAtTime(0)
     t.runFor(10)
     e = t.getNode(0).energy()
@@ -65,6 +122,7 @@ def test_a_uart_switched_on_keeps_the_cpu_in_idle(sim_app):
     assert e["cpu_power_save_s"] == 0
     # Blink never switches the UART on: power-save.
     t = Tossim([], app=sim_app("Blink"), motes=1)
+    t.loadCharges(charges(tmp_path, ["unit alarm 300"]))
     t.getNode(0).bootAtTime(0)
     t.runFor(10)
     e = t.getNode(0).energy()

@@ -2,13 +2,17 @@
  *
  *   simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]
  *          [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]
- *          [--trace FILE] [--per-mote] [--scenario FILE]
+ *          [--trace FILE] [--per-mote] [--scenario FILE] [--charges FILE]
  *          [--setting FILE [--environment KIND] [--rho R] [--iterations N]
  *           [--window N] [--snapshot I,J,...]]
  *
  * Without --topology every mote hears every other (gain 0 dBm). --scenario
  * reads the same options from a file, one `option value` a line. Results are
  * printed one per line as `name: value`.
+ *
+ * --charges gives the CPU cycles each handler run costs on the Mica2
+ * (tools/drl/handlers.py makes the file from the image's handler table);
+ * without it the CPU's active time, and so its energy, is unknown (NaN).
  *
  * --setting runs a light-grid experiment: the room (tossim/core/sim_room.h)
  * plays the environment for motes 1..n of the setting, node 0 is the room's
@@ -44,6 +48,7 @@ typedef struct {
   unsigned long iterations;
   unsigned long window;
   const char *snapshots;
+  const char *charges;
   int motes_given, seconds_given;
 } options_t;
 
@@ -83,11 +88,13 @@ static void help(void)
 {
   puts("usage: simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]\n"
        "              [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]\n"
-       "              [--trace FILE] [--per-mote] [--scenario FILE]\n"
+       "              [--trace FILE] [--per-mote] [--scenario FILE] [--charges FILE]\n"
        "              [--setting FILE [--environment deterministic|partial|full] [--rho R]\n"
        "               [--iterations N] [--window N] [--snapshot I,J,...]]\n"
        "Runs one scenario of this application in the simulator and prints `name: value` lines.\n"
-       "With --setting, the simulator's room model plays a light-grid experiment.");
+       "With --setting, the simulator's room model plays a light-grid experiment.\n"
+       "--charges FILE: the CPU cycles per handler run measured on the Mica2 (make mica2 handlers);\n"
+       "without it the CPU's energy is unknown (nan).");
 }
 
 static char *dup_str(const char *s)
@@ -177,6 +184,8 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
       o->serial_dir = v;
     else if (strcmp(a, "--trace") == 0)
       o->trace = v;
+    else if (strcmp(a, "--charges") == 0)
+      o->charges = v;
     else if (strcmp(a, "--scenario") == 0 && !from_file)
       read_scenario(o, v);
     else
@@ -286,6 +295,10 @@ int main(int argc, char **argv)
   }
   sim_seed(o.seed);
   sim_radio_set_ideal(o.ideal);
+  if (o.charges && sim_energy_load_charges(o.charges)) {
+    fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+    return 2;
+  }
   if (o.setting) {
     if (sim_room_configure(o.setting, o.environment, o.rho, o.seed, (uint32_t)o.iterations,
                            (uint32_t)o.window)) {
@@ -359,12 +372,13 @@ int main(int argc, char **argv)
     if (o.per_mote)
       printf("mote %d: tx %llu rx %llu collided %llu lost %llu missed %llu tx_bytes %llu "
              "energy_j %.6f cpu_j %.6f radio_j %.6f led_j %.6f "
-             "cpu_active_s %.6f cpu_sleep_s %.6f radio_tx_s %.6f radio_rx_s %.6f radio_off_s %.6f\n", m,
+             "cpu_active_s %.6f cpu_sleep_s %.6f radio_tx_s %.6f radio_rx_s %.6f radio_off_s %.6f "
+             "cpu_cycles %.0f uncharged_runs %llu\n", m,
              (unsigned long long)s.tx_packets, (unsigned long long)s.rx_packets,
              (unsigned long long)s.rx_collided, (unsigned long long)s.rx_lost,
              (unsigned long long)s.rx_missed, (unsigned long long)s.tx_bytes, e.total_j, e.cpu_j,
              e.radio_j, e.led_j, e.cpu_active_s, e.cpu_sleep_s, e.radio_tx_s, e.radio_rx_s,
-             e.radio_off_s);
+             e.radio_off_s, e.cpu_cycles, (unsigned long long)e.uncharged_runs);
     if (o.serial_dir) {
       char path[4096];
       size_t len;
@@ -396,6 +410,7 @@ int main(int argc, char **argv)
   printf("rx_missed: %llu\n", (unsigned long long)total.rx_missed);
   printf("congestion_backoffs: %llu\n", (unsigned long long)total.congestion_backoffs);
   printf("energy_joules_total: %.6f\n", joules);
+  printf("cpu_charges: %s\n", o.charges ? o.charges : "none (CPU energy unknown: give --charges)");
   if (o.setting)
     print_room();
   return 0;

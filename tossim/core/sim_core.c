@@ -341,7 +341,10 @@ static void run_event(sim_event_t *e)
     if (trace_file)
       fprintf(trace_file, "%lld %u %u\n", (long long)e->time, e->mote, e->kind);
     sim_current_node = e->mote;
-    sim_energy_cpu_event(e->mote);
+    /* Boots and deliveries run while the mote is off too: their handlers
+     * count them when they happen; a task is counted by its id. */
+    if (e->kind != SIM_EV_BOOT && e->kind != SIM_EV_RADIO_RX && e->kind != SIM_EV_TASK)
+      sim_energy_event(e->mote, e->kind);
     e->handle(e);
   }
 }
@@ -382,6 +385,7 @@ static void boot_handle(sim_event_t *e)
   m->on = 1;
   m->booted = 1;
   sim_energy_power(e->mote, 1);
+  sim_energy_event(e->mote, SIM_EV_BOOT);
   sim_main_start_mote();
 }
 

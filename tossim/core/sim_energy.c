@@ -1,3 +1,6 @@
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,14 +19,38 @@ typedef struct {
   sim_time_t powered_ticks;
   sim_time_t radio_ticks[3];
   sim_time_t led_ticks[3];
-  uint64_t events;
+  uint64_t units[SIM_UNITS];
+  uint64_t tasks[SIM_TASK_IDS];
 } ledger_t;
 
 static ledger_t *ledgers;
-static uint32_t cycles_per_event = 500;
+
+/* The charge table: cycles per unit, and per task run (NaN: not measured). */
+static int charges_loaded;
+static double unit_cycles[SIM_UNITS];
+static double task_cycles[SIM_TASK_IDS];
+
+static const char *const unit_names[SIM_UNITS] = {
+  [SIM_EV_BOOT] = "boot",
+  [SIM_EV_ALARM] = "alarm",
+  [SIM_EV_COUNTER] = "counter",
+  [SIM_EV_RADIO_MAC] = "radio_mac",
+  [SIM_EV_RADIO_TX_END] = "packet_tx",
+  [SIM_EV_RADIO_RX] = "packet_rx",
+  [SIM_EV_RADIO_CONTROL] = "radio_control",
+  [SIM_EV_UART_TX] = "uart_tx_done",
+  [SIM_EV_UART_RX] = "uart_rx_byte",
+  [SIM_EV_APP] = "app",
+  [SIM_EV_ROOM] = "room",
+  [SIM_UNIT_UART_TX_BYTE] = "uart_tx_byte",
+  [SIM_UNIT_SECOND_POWERED] = "second_powered",
+  [SIM_UNIT_SECOND_RX] = "second_rx",
+  [SIM_UNIT_SECOND_TX] = "second_tx",
+};
 
 int sim_energy_init(int motes)
 {
+  charges_loaded = 0;      /* a new simulation has no charges until it loads some */
   free(ledgers);
   ledgers = calloc((size_t)motes, sizeof *ledgers);
   if (!ledgers) {
@@ -33,8 +60,82 @@ int sim_energy_init(int motes)
   return 0;
 }
 
-void sim_energy_set_cycles_per_event(uint32_t cycles) { cycles_per_event = cycles; }
-uint32_t sim_energy_cycles_per_event(void) { return cycles_per_event; }
+static int charge_error(const char *path, int line, const char *what, const char *text)
+{
+  sim_set_error("charge table %s, line %d: %s: '%s'", path, line, what, text);
+  return -1;
+}
+
+int sim_energy_load_charges(const char *path)
+{
+  FILE *f = fopen(path, "r");
+  char text[512];
+  int line = 0;
+  if (!f) {
+    sim_set_error("cannot read the charge table %s: %s", path, strerror(errno));
+    return -1;
+  }
+  double units[SIM_UNITS] = { 0 }, tasks[SIM_TASK_IDS];
+  for (int i = 0; i < SIM_TASK_IDS; i++)
+    tasks[i] = NAN;
+  int ok = 0;
+  while (fgets(text, sizeof text, f)) {
+    line++;
+    size_t n = strlen(text);
+    if (n == sizeof text - 1 && text[n - 1] != '\n') {
+      fclose(f);
+      return charge_error(path, line, "longer than 510 characters", "...");
+    }
+    text[strcspn(text, "\r\n")] = 0;
+    if (text[0] == '#' || text[0] == 0) {
+      if (line == 1 && strcmp(text, "# simulator charge table 1") == 0)
+        ok = 1;
+      continue;
+    }
+    if (!ok) {
+      fclose(f);
+      return charge_error(path, line, "not a charge table (line 1 is not '# simulator charge table 1')", text);
+    }
+    char kind[16], name[64], extra;
+    double cycles;
+    if (sscanf(text, "%15s %63s %lf %c", kind, name, &cycles, &extra) != 3 || !(cycles >= -1)) {
+      fclose(f);
+      return charge_error(path, line, "not 'unit NAME CYCLES' or 'task ID CYCLES'", text);
+    }
+    if (strcmp(kind, "task") == 0) {
+      char *end;
+      long id = strtol(name, &end, 10);
+      if (*end || id < 0 || id >= SIM_TASK_IDS) {
+        fclose(f);
+        return charge_error(path, line, "no such task id", text);
+      }
+      tasks[id] = cycles < 0 ? NAN : cycles;
+    } else if (strcmp(kind, "unit") == 0) {
+      int u = 0;
+      while (u < SIM_UNITS && !(unit_names[u] && strcmp(unit_names[u], name) == 0))
+        u++;
+      if (u == SIM_UNITS || cycles < 0) {
+        fclose(f);
+        return charge_error(path, line, u == SIM_UNITS ? "no such unit" : "a unit's cycles are measured", text);
+      }
+      units[u] = cycles;
+    } else {
+      fclose(f);
+      return charge_error(path, line, "not 'unit NAME CYCLES' or 'task ID CYCLES'", text);
+    }
+  }
+  fclose(f);
+  if (!ok) {
+    sim_set_error("charge table %s is empty", path);
+    return -1;
+  }
+  memcpy(unit_cycles, units, sizeof units);
+  memcpy(task_cycles, tasks, sizeof tasks);
+  charges_loaded = 1;
+  return 0;
+}
+
+int sim_energy_has_charges(void) { return charges_loaded; }
 
 static void close_radio(ledger_t *l, sim_time_t t)
 {
@@ -82,7 +183,36 @@ void sim_energy_power(int mote, int on)
   l->powered = (uint8_t)on;
 }
 
-void sim_energy_cpu_event(int mote) { ledgers[mote].events++; }
+void sim_energy_event(int mote, uint8_t kind)
+{
+  if (kind < SIM_UNITS)
+    ledgers[mote].units[kind]++;
+}
+
+void sim_energy_task(int mote, uint8_t id) { ledgers[mote].tasks[id]++; }
+
+void sim_energy_uart_sent(int mote, uint16_t bytes) { ledgers[mote].units[SIM_UNIT_UART_TX_BYTE] += bytes; }
+
+/* The active cycles the table charges for what the mote did, in powered,
+ * rx and tx seconds; the task runs it has no cost for. */
+static double charged_cycles(const ledger_t *l, double powered, double rx, double tx, uint64_t *uncharged)
+{
+  double cycles = 0;
+  *uncharged = 0;
+  for (int u = 0; u < SIM_UNIT_SECOND_POWERED; u++)
+    cycles += (double)l->units[u] * unit_cycles[u];
+  cycles += powered * unit_cycles[SIM_UNIT_SECOND_POWERED] + rx * unit_cycles[SIM_UNIT_SECOND_RX] +
+            tx * unit_cycles[SIM_UNIT_SECOND_TX];
+  for (int i = 0; i < SIM_TASK_IDS; i++) {
+    if (!l->tasks[i])
+      continue;
+    if (isnan(task_cycles[i]))
+      *uncharged += l->tasks[i];
+    else
+      cycles += (double)l->tasks[i] * task_cycles[i];
+  }
+  return cycles;
+}
 
 void sim_energy_radio(int mote, sim_radio_state_t state)
 {
@@ -133,7 +263,17 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
   }
 
   memset(r, 0, sizeof *r);
-  r->cpu_active_s = (double)l->events * cycles_per_event / SIM_CPU_HZ;
+  r->radio_off_s = (double)l->radio_ticks[SIM_RADIO_OFF] * tick;
+  r->radio_rx_s = (double)l->radio_ticks[SIM_RADIO_RX] * tick;
+  r->radio_tx_s = (double)l->radio_ticks[SIM_RADIO_TX] * tick;
+  for (int i = 0; i < 3; i++)
+    r->led_s[i] = (double)l->led_ticks[i] * tick;
+  if (charges_loaded || powered == 0) {    /* a mote never powered ran nothing */
+    r->cpu_cycles = charged_cycles(l, powered, r->radio_rx_s, r->radio_tx_s, &r->uncharged_runs);
+    r->cpu_active_s = r->cpu_cycles / SIM_CPU_HZ;
+  } else {
+    r->cpu_cycles = r->cpu_active_s = NAN;
+  }
   if (r->cpu_active_s > powered)
     r->cpu_active_s = powered;
   r->cpu_sleep_s = powered - r->cpu_active_s;
@@ -146,11 +286,6 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
     r->cpu_mode_s[i] = (double)l->mode_ticks[i] * tick * asleep_share;
     sleep_j += r->cpu_mode_s[i] * mode_ma[i];
   }
-  r->radio_off_s = (double)l->radio_ticks[SIM_RADIO_OFF] * tick;
-  r->radio_rx_s = (double)l->radio_ticks[SIM_RADIO_RX] * tick;
-  r->radio_tx_s = (double)l->radio_ticks[SIM_RADIO_TX] * tick;
-  for (int i = 0; i < 3; i++)
-    r->led_s[i] = (double)l->led_ticks[i] * tick;
 
   const double v = SIM_VOLTAGE / 1000.0;   /* mA x V x s -> J */
   r->cpu_j = (r->cpu_active_s * SIM_MA_CPU_ACTIVE + sleep_j) * v;

@@ -313,8 +313,10 @@ static void delivery_handle(sim_event_t *e)
 {
   delivery_t *d = (delivery_t *)e;
   tx_t *t = d->tx;
-  if (sim_mote_is_on(e->mote) && radios[e->mote].listening && on_receive)
+  if (sim_mote_is_on(e->mote) && radios[e->mote].listening && on_receive) {
+    sim_energy_event(e->mote, SIM_EV_RADIO_RX);
     on_receive(t->frame, t->len, d->strength);
+  }
   tx_release(t);
   d->next_free = free_deliveries;
   free_deliveries = d;

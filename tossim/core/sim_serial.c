@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "sim_serial.h"
+#include "sim_energy.h"
 
 typedef struct {
   uint8_t *bytes;
@@ -49,6 +50,7 @@ sim_time_t sim_serial_write(const uint8_t *buf, uint16_t len)
   }
   memcpy(p->bytes + p->len, buf, len);
   p->len += len;
+  sim_energy_uart_sent(sim_current_node, len);
   sim_time_t start = p->tx_free_at > sim_time() ? p->tx_free_at : sim_time();
   p->tx_free_at = start + (sim_time_t)len * sim_serial_byte_ticks();
   return p->tx_free_at;

@@ -1,3 +1,5 @@
+#include "sim_energy.h"
+
 /* TEP 106 in the simulator: each task runs as its own event,
  * SIM_TASK_LATENCY after the previous one, so tasks interleave with other
  * motes' events as they would with interrupts. */
@@ -25,6 +27,7 @@ implementation {
     if (call TaskQueue.isEmpty())
       return FALSE;
     id = call TaskQueue.pop();
+    sim_energy_task(sim_node(), id);
     signal TaskBasic.runTask[id]();
     return TRUE;
   }

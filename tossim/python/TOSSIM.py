@@ -38,7 +38,8 @@ class _EnergyReport(ctypes.Structure):
         "led0_s", "led1_s", "led2_s", "cpu_j", "radio_j", "led_j", "total_j")] + [
         ("cpu_%s_s" % mode, ctypes.c_double) for mode in (
             "idle", "adc_noise_reduction", "power_down", "power_save", "reserved4", "reserved5",
-            "standby", "extended_standby")]
+            "standby", "extended_standby")] + [
+        ("cpu_cycles", ctypes.c_double), ("uncharged_runs", ctypes.c_uint64)]
 
 
 class _RadioStats(ctypes.Structure):
@@ -111,7 +112,8 @@ def _bind(lib):
         "sim_radio_stats": (None, [ctypes.c_int, ctypes.POINTER(_RadioStats)]),
         "sim_radio_airtime": (ctypes.c_int64, [ctypes.c_uint8, ctypes.c_int]),
         "sim_energy_report": (None, [ctypes.c_int, ctypes.POINTER(_EnergyReport)]),
-        "sim_energy_set_cycles_per_event": (None, [ctypes.c_uint32]),
+        "sim_energy_load_charges": (ctypes.c_int, [ctypes.c_char_p]),
+        "sim_energy_has_charges": (ctypes.c_int, []),
         "sim_serial_output": (ctypes.POINTER(ctypes.c_uint8), [ctypes.c_int, ctypes.POINTER(ctypes.c_size_t)]),
         "sim_serial_clear": (None, [ctypes.c_int]),
         "sim_serial_inject": (ctypes.c_int, [ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t, ctypes.c_int64]),
@@ -206,7 +208,9 @@ class Mote:
         return self._sim._variable(self._id, name)
 
     def energy(self):
-        """Time in each power state (s) and energy (J) since boot."""
+        """Time in each power state (s) and energy (J) since boot. The CPU's
+        active time comes from the charge table (Tossim.loadCharges); without
+        one it, and every CPU figure, is NaN."""
         r = _EnergyReport()
         self._lib.sim_energy_report(self._id, ctypes.byref(r))
         return {name: getattr(r, name) for name, _ in _EnergyReport._fields_}
@@ -373,6 +377,13 @@ class Tossim:
         h, rem = divmod(s, 3600)
         m, sec = divmod(rem, 60)
         return "%d:%02d:%02d.%010d" % (h, m, sec, frac)
+
+    def loadCharges(self, path):
+        """The CPU cycles each handler run costs on the Mica2: a charge table
+        that tools/drl/handlers.py makes from the image's handler table
+        (`make mica2 handlers`). Motes' energy() prices their CPU with it."""
+        if self._lib.sim_energy_load_charges(os.fsencode(path)):
+            raise SimError(self._error())
 
     def randomSeed(self, seed):
         if seed < 0:
