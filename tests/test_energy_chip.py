@@ -6,7 +6,7 @@ import os
 
 import pytest
 
-from drl import chip, energy, simrun
+from drl import chip, energy, handlers, simrun
 
 MODES = ("idle", "adc_noise_reduction", "power_down", "power_save", "standby", "extended_standby")
 
@@ -14,7 +14,9 @@ MODES = ("idle", "adc_noise_reduction", "power_down", "power_save", "standby", "
 def mode_seconds(app, seconds=10.0):
     """(simulator, chip) seconds asleep by mode of one mote booted at 0."""
     import TOSSIM
-    t = TOSSIM.Tossim([], app=simrun.build(app), motes=1)
+    sim_dir = simrun.build(app)
+    t = TOSSIM.Tossim([], app=sim_dir, motes=1)
+    t.loadCharges(handlers.charge_file(simrun.handler_table(app), sim_dir))
     t.getNode(0).bootAtTime(0)
     t.runFor(seconds)
     e = t.getNode(0).energy()
@@ -35,15 +37,37 @@ def test_uart_off_sleeps_in_power_save_and_on_in_idle_on_both(app, mode):
     assert sim[mode] == pytest.approx(real[mode], rel=0.01)
 
 
-# RadioCounter's CPU is left out: its radio interrupts the MCU once per byte
-# (2,400 times a second, ~145 cycles each), CPU time the simulator does not
-# charge yet (per-handler cycles, issue 10): 0.89 of the chip's today.
+_pairs = {}
+
+
+def pair(case):
+    """(simulator, chip) per-mote means of one case of energy.CASES, run once."""
+    if case not in _pairs:
+        _pairs[case] = dict(energy.CASES)[case]()
+    return _pairs[case]
+
+
+# LightGrid CQL's LEDs are left out: on the chip, 12 % of CQL's messages are
+# lost to collisions (the CC1000's CSMA lets motes that start within a byte
+# of each other collide), the packet simulator's CSMA loses none, so the two
+# learn differently and light different levels (0.57 of the chip's LED
+# energy over 100 iterations). That is the radio model's, not the ledger's.
 @pytest.mark.parametrize("case,components", [("blink", energy.COMPONENTS),
                                              ("serialcounter", energy.COMPONENTS),
-                                             ("radiocounter", ("radio", "leds"))])
+                                             ("radiocounter", energy.COMPONENTS),
+                                             ("lightgrid_il", energy.COMPONENTS),
+                                             ("lightgrid_cql", ("cpu", "radio"))])
 def test_each_component_within_ten_percent_of_the_chip(case, components):
-    sim, real = dict(energy.CASES)[case]()
+    sim, real = pair(case)
     for c in components:
         if real[c] < 1e-4 and sim[c] < 1e-4:
             continue                                       # (Blink's radio: off on both)
         assert sim[c] == pytest.approx(real[c], rel=0.10), (case, c, sim[c], real[c])
+
+
+@pytest.mark.parametrize("case", ["blink", "serialcounter", "radiocounter", "lightgrid_il", "lightgrid_cql"])
+def test_active_cycles_charged_per_handler_within_ten_percent(case):
+    # The CPU's energy is mostly its sleep current; the active cycles are what
+    # the handler table is about, so they are held to the same bound.
+    sim, real = pair(case)
+    assert sim["cpu_active_cycles"] == pytest.approx(real["cpu_active_cycles"], rel=0.10), (sim, real)

@@ -59,7 +59,7 @@ def test_il_converges_on_setting_1_in_most_runs(tmp_path):
 
 @pytest.fixture(scope="module")
 def short_run():
-    return experiment.run(experiment.params("il", "2", iterations=2500, seed=3))
+    return experiment.run(experiment.params("il", "2", iterations=2500, seed=3, energy=True))
 
 
 def test_serial_counters_equal_the_simulators_tallies(short_run):
@@ -105,6 +105,22 @@ def test_room_metrics_are_consistent(short_run):
     assert greedy == pytest.approx(r["greedy_optimal_fraction"], abs=1e-5)
     e = r["energy_joules"]
     assert e["total"] == pytest.approx(e["cpu"] + e["radio"] + e["led"], rel=1e-6)
+
+
+def test_cpu_energy_is_charged_from_the_chip_or_unknown(short_run):
+    # With energy, every mote's CPU is charged per handler run from the IL
+    # image's handler table, and each task run the simulator makes is priced.
+    assert short_run["cpu_energy"].startswith("charged per handler run from apps/LightGrid/build/il-setting2/")
+    for m in short_run["motes"]:
+        assert m["cpu_cycles"] > 0 and m["uncharged_task_runs"] == 0
+        assert 0 < m["seconds"]["cpu_active"] < 0.2 * (m["seconds"]["cpu_active"] + m["seconds"]["cpu_sleep"])
+    # Without, the CPU and the total are unknown; the radio and LEDs are not.
+    r = experiment.run(experiment.params("il", "2", iterations=300, seed=3))
+    assert r["cpu_energy"] == "unknown: not asked for"
+    assert r["energy_joules"]["cpu"] is None and r["energy_joules"]["total"] is None
+    assert r["energy_joules"]["led"] > 0
+    # The centralized learner has no Mica2 image to measure.
+    assert experiment.cpu_charges("central", "2")[1].startswith("the centralized learner does not run on a Mica2")
 
 
 def test_same_run_twice_gives_identical_result_files(tmp_path):

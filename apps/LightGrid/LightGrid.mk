@@ -86,6 +86,28 @@ ifeq ($(LIGHTGRID_ROLE),room)
 MICA2_C_SOURCES := $(LIGHTGRID_ROOT)/lib/lightgrid/lg_room.c $(LIGHTGRID_ROOT)/lib/lightgrid/lg_env.c
 endif
 
+# --- make mica2 handlers: the mote image measured with a room node -------------
+# The setting's motes run the image for HANDLER_ITERATIONS iterations of a
+# room node built with the same learner, setting and flags (deterministic
+# room, seed 1), in the time the iterations take at the image's period.
+ifeq ($(LIGHTGRID_ROLE),mote)
+HANDLER_ITERATIONS := 30
+HANDLER_ROOM_DIR := $(LIGHTGRID_ROOT)/apps/RoomNode/build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))-deterministic-seed1-$(HANDLER_ITERATIONS)$(DEFINES_TAG)
+MICA2_HANDLER_MOTES := $(SETTING_MOTES)
+MICA2_HANDLER_PEERS := 0=$(HANDLER_ROOM_DIR)/mica2/main.exe
+MICA2_HANDLER_PREREQS := lightgrid-handler-room
+# LIGHTGRID_PERIOD_MS as the image's preprocessor works it out (binary ms).
+MICA2_HANDLER_SECONDS = $(shell awk "BEGIN { printf \"%.3f\", 1.5 + $$(echo LIGHTGRID_PERIOD_MS | \
+  avr-gcc -mmcu=atmega128 -E -P -x c -DLIGHTGRID_RADIO_ROOM $(CFLAGS) -include LightGridPeriod.h - | \
+  tail -1 | tr -d UL) * ($(HANDLER_ITERATIONS) + 4) / 1024 }")
+.PHONY: lightgrid-handler-room
+lightgrid-handler-room: mica2
+	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/apps/RoomNode mica2 DRL=$(DRL) SETTING=$(SETTING_FILE) \
+	  ITERATIONS=$(HANDLER_ITERATIONS) DEFINES='$(DEFINES)' >/dev/null
+else ifneq ($(filter handlers,$(MAKECMDGOALS)),)
+$(error the room node's handler table is not measured: the packet simulator charges the motes' images (make mica2 handlers in apps/LightGrid))
+endif
+
 include $(LIGHTGRID_ROOT)/support/make/Makerules
 
 # --- installing: the node id must fit the image's role ---------------------------

@@ -59,9 +59,16 @@ def cmd_sim(args):
         if topo == "grid":
             topo = os.path.join(tmp, "grid.txt")
             topology.write(topo, topology.grid_links(args.motes))
+        charges = None
+        if not args.no_energy:
+            from drl import handlers
+            try:
+                charges = handlers.charge_file(simrun.handler_table(RADIO_COUNTER), sim_dir)
+            except handlers.HandlerError as e:
+                fail(str(e))
         res = simrun.batch(sim_dir, motes=args.motes, seconds=args.seconds, seed=args.seed,
                            channel=args.channel, loss=args.loss or None, topology=topo,
-                           serial_dir=tmp, per_mote=True)
+                           serial_dir=tmp, per_mote=True, charges=charges)
         reports = {}
         for m in range(args.motes):
             with open(os.path.join(tmp, "mote-%d.bin" % m), "rb") as f:
@@ -77,8 +84,8 @@ def cmd_sim(args):
         "loss": args.loss, "events": int(res["events"]), "wall_seconds": float(res["wall_seconds"]),
         "tx_packets": int(res["tx_packets"]), "rx_packets": int(res["rx_packets"]),
         "rx_collided": int(res["rx_collided"]), "rx_lost": int(res["rx_lost"]),
-        "energy_joules_total": float(res["energy_joules_total"]),
-        "per_mote": [{"mote": m, "report": reports[m], "energy_joules": float(energy[m]["energy_j"])}
+        "energy_joules_total": experiment._joules(res["energy_joules_total"]),
+        "per_mote": [{"mote": m, "report": reports[m], "energy_joules": experiment._joules(energy[m]["energy_j"])}
                      for m in range(args.motes)],
     }
     if args.json:
@@ -98,12 +105,17 @@ def cmd_sim(args):
         if r is None:
             print("%5d %s" % (m, "no report on its serial port yet"))
             continue
-        print("%5d %8d %10d %8d %12d %10.3f" % (m, r["sent"], r["received"], r["send_failed"],
-                                               r["last_counter"], summary["per_mote"][m]["energy_joules"]))
+        joules = summary["per_mote"][m]["energy_joules"]
+        print("%5d %8d %10d %8d %12d %10s" % (m, r["sent"], r["received"], r["send_failed"],
+                                             r["last_counter"], "-" if joules is None else "%.3f" % joules))
     print()
     print("radio: %d frames sent, %d received, %d lost to collisions, %d to link loss"
           % (summary["tx_packets"], summary["rx_packets"], summary["rx_collided"], summary["rx_lost"]))
-    print("energy of all motes: %.3f J" % summary["energy_joules_total"])
+    if summary["energy_joules_total"] is None:
+        print("energy: not charged (--no-energy): the CPU's share needs the image's handler table")
+    else:
+        print("energy of all motes: %.3f J (the CPU's charged per handler run as measured on the Mica2)"
+              % summary["energy_joules_total"])
     print("(mote counters are the last report each mote wrote to its serial port, every 10 s)")
 
 
@@ -140,7 +152,8 @@ def cmd_run(args):
             for env in args.environment:
                 for rho in (args.rho if env != "deterministic" else args.rho[:1]):
                     groups.append([experiment.params(a, setting, env, rho, args.iterations, args.seed + k,
-                                                     args.channel, args.loss) for k in range(args.runs)])
+                                                     args.channel, args.loss, energy=not args.no_energy)
+                                    for k in range(args.runs)])
     runs = [p for g in groups for p in g]
     results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
                              progress=sys.stderr.isatty() and not args.quiet)
@@ -182,8 +195,12 @@ def print_summary(s, out):
           % (s["mean_global_reward"], 100 * cells["lit_once"], 100 * cells["overlit"], 100 * cells["dark"]))
     print("messages per iteration: %.2f" % s["messages_per_iteration"])
     parts = s["energy_joules_parts"]
-    print("energy of the motes over the run: %.1f J (CPU %.1f, radio %.1f, LEDs %.1f)"
-          % (s["energy_joules_total"], parts["cpu"], parts["radio"], parts["led"]))
+    if s["energy_joules_total"] is not None:
+        print("energy of the motes over the run: %.1f J (CPU %.1f, radio %.1f, LEDs %.1f)"
+              % (s["energy_joules_total"], parts["cpu"], parts["radio"], parts["led"]))
+    else:
+        print("energy of the motes over the run: radio %.1f J, LEDs %.1f J; CPU %s"
+              % (parts["radio"], parts["led"], (s.get("cpu_energy") or "unknown").replace("unknown: ", "unknown (") + ")"))
     curve = s["convergence_curve"]
     marks = [c for c in curve if c[0] in (curve[len(curve) // 4 - 1][0], curve[len(curve) // 2 - 1][0],
                                           curve[-1][0])]
@@ -340,6 +357,8 @@ def parser():
     s.add_argument("--loss", type=probability, default=0.0, help="loss probability of every link")
     s.add_argument("--topology", help="a topology file (gain/loss lines), or 'grid'")
     s.add_argument("--json", action="store_true", help="print the summary as JSON")
+    s.add_argument("--no-energy", action="store_true",
+                   help="do not measure the Mica2 image's handler table; CPU energy is then unknown")
     s.set_defaults(func=cmd_sim)
 
     r = sub.add_parser("run", help="light-grid runs in the simulator: a result file per run and a summary")
@@ -365,6 +384,9 @@ def parser():
     r.add_argument("--force", action="store_true", help="rerun cases whose result file exists")
     r.add_argument("--quiet", "-q", action="store_true", help="no progress display")
     r.add_argument("--json", action="store_true", help="print the summary as JSON")
+    r.add_argument("--no-energy", action="store_true",
+                   help="do not build and measure the Mica2 image's handler table (make mica2 handlers); "
+                        "CPU and total energy are then unknown (null)")
     r.set_defaults(func=cmd_run)
 
     w = sub.add_parser("watch", help="one run drawn at chosen iterations (text, or a PNG)")
@@ -416,6 +438,10 @@ def parser():
                    help="testbed: iterations per learner and setting on the six simulated Mica2s (default 120)")
     b.set_defaults(func=cmd_bench)
 
+    h = sub.add_parser("handlers", add_help=False,
+                       help="a Mica2 image's handler table, measured on mica2-net (make mica2 handlers runs it)")
+    h.add_argument("rest", nargs=argparse.REMAINDER)
+    h.set_defaults(func=lambda a: handlers_main(a.rest))
     d = sub.add_parser("dump", help="decode a serial capture (TEP 113 frames) to CSV or JSON")
     src = d.add_mutually_exclusive_group(required=True)
     src.add_argument("file", nargs="?", help="a capture file")
@@ -426,6 +452,11 @@ def parser():
     d.add_argument("--output", "-o", help="write the records here instead of to stdout")
     d.set_defaults(func=cmd_dump)
     return p
+
+
+def handlers_main(rest):
+    from drl import handlers
+    handlers.main(rest)
 
 
 def main(argv=None):

@@ -62,7 +62,8 @@ def chip_ledger(mote):
     if tx != mote["radio_tx_cycles"]:
         raise EnergyError("TX time by PA_POW (%d cycles) is not the TX time (%d)" % (tx, mote["radio_tx_cycles"]))
     leds = sum(_joules(LED_MA, mote["led%d_lit_cycles" % i]) for i in range(3))
-    return {"cpu": cpu, "radio": radio, "leds": leds, "total": cpu + radio + leds, "cpu_seconds": seconds}
+    return {"cpu": cpu, "radio": radio, "leds": leds, "total": cpu + radio + leds, "cpu_seconds": seconds,
+            "cpu_active_cycles": mote["cpu_active_cycles"]}
 
 
 COMPONENTS = ("cpu", "radio", "leds")
@@ -71,21 +72,22 @@ COMPONENTS = ("cpu", "radio", "leds")
 def sim_ledger(fields):
     """The same split from a simapp --per-mote line's fields."""
     return {"cpu": float(fields["cpu_j"]), "radio": float(fields["radio_j"]), "leds": float(fields["led_j"]),
-            "total": float(fields["energy_j"])}
+            "total": float(fields["energy_j"]), "cpu_active_cycles": float(fields["cpu_cycles"])}
 
 
 def _mean(ledgers):
-    return {k: sum(l[k] for l in ledgers) / len(ledgers) for k in COMPONENTS + ("total",)}
+    return {k: sum(l[k] for l in ledgers) / len(ledgers) for k in COMPONENTS + ("total", "cpu_active_cycles")}
 
 
 def _app_pair(app, motes, seconds):
     """One test application on both targets, all motes booted at 0: the
     per-mote mean of each ledger."""
     import os
-    from . import paths, simrun
+    from . import handlers, simrun
     d = simrun.app_dir(app)
     sim_dir = simrun.build(app)
-    res = simrun.batch(sim_dir, motes=motes, seconds=seconds, boot_spread=0, per_mote=True)
+    charges = handlers.charge_file(simrun.handler_table(app), sim_dir)
+    res = simrun.batch(sim_dir, motes=motes, seconds=seconds, boot_spread=0, per_mote=True, charges=charges)
     sims = [sim_ledger(simrun.pairs(line.split(": ", 1)[1])) for line in res["per_mote"]]
     chip._make(d, app + " for mica2", goal="mica2")
     elf = os.path.join(d, "build", "mica2", "main.exe")
@@ -95,11 +97,12 @@ def _app_pair(app, motes, seconds):
 
 
 def _lightgrid_pair(learner, iterations):
-    from . import testbed
+    from . import experiment, handlers, simrun, testbed
     sim_dir = testbed.build_sim(learner, 2, iterations)
     room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
+    charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
     seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
-    sim = testbed.run_sim(sim_dir, 5, seconds)
+    sim = testbed.run_sim(sim_dir, 5, seconds, charges=charges)
     sims = [sim_ledger(simrun_pairs(line)) for line in sim["sim"]["per_mote"]
             if not line.startswith("mote 0:")]
     run = testbed.run_chip(room_image, mote_image, 5, seconds)
@@ -131,6 +134,11 @@ def bench(out=print):
             # 0.2 uA powered down, the simulator counts 0) says nothing.
             meaningful = real[c] > 1e-4 or sim[c] > 1e-4
             out("energy_%s_%s_ratio: %s" % (name, c, "%.3f" % (sim[c] / real[c]) if meaningful and real[c] else "nan"))
+        out("energy_%s_cpu_active_cycles_sim: %.0f" % (name, sim["cpu_active_cycles"]))
+        out("energy_%s_cpu_active_cycles_chip: %.0f" % (name, real["cpu_active_cycles"]))
+        out("energy_%s_cpu_active_ratio: %.3f" % (name, sim["cpu_active_cycles"] / real["cpu_active_cycles"]))
     out("figures: joules per mote (the mean over the motes; LightGrid: the five motes, not the room node), "
         "packet simulator against the simulated chip for the same firmware and time; Blink and "
-        "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2")
+        "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2; "
+        "the simulator charges CPU cycles per handler run from each image's handler table (make mica2 handlers: "
+        "Blink and SerialCounter 5 s, RadioCounter 5 s on two motes, LightGrid 30 iterations)")

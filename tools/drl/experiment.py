@@ -14,7 +14,7 @@ import os
 import statistics
 import tempfile
 
-from . import dump, messages, paths, room, simrun
+from . import dump, handlers, messages, paths, room, simrun
 
 APP = "LightGrid"
 APP_DIR = os.path.join(paths.ROOT, "apps", APP)
@@ -71,6 +71,34 @@ def build(algorithm, setting, defines=""):
     return _builds[key]
 
 
+_charges = {}
+
+
+def cpu_charges(algorithm, setting, defines=""):
+    """(charge table path, None) for this learner and setting's simulator
+    build, from the Mica2 mote image's handler table (make mica2 handlers,
+    measured once per image); (None, why) when there can be no table: the
+    learner or the setting does not run on a Mica2."""
+    path = setting_file(setting)
+    key = (algorithm, path, defines)
+    if key not in _charges:
+        if algorithm == "central":
+            _charges[key] = (None, "the centralized learner does not run on a Mica2 (its table does not fit)")
+        elif path.endswith(".game"):
+            _charges[key] = (None, "matrix games are played by the simulator's room only")
+        else:
+            variables = {"DRL": algorithm, "SETTING": path}
+            if defines:
+                variables["DEFINES"] = defines
+            image_dir = simrun.handler_table(APP, variables)
+            sim_dir = build(algorithm, setting, defines)
+            try:
+                _charges[key] = (handlers.charge_file(image_dir, sim_dir), None)
+            except handlers.HandlerError as e:
+                raise ExperimentError(str(e))
+    return _charges[key]
+
+
 @functools.lru_cache(maxsize=None)
 def message_classes():
     """The decoders of the serial reports (loaded once per process)."""
@@ -123,7 +151,10 @@ def run_name(p):
 
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
-           channel="ideal", loss=0.0):
+           channel="ideal", loss=0.0, energy=False):
+    """A run's parameters. With energy, the CPU's energy is charged from the
+    Mica2 image's handler table (built and measured first if need be);
+    without, CPU and total energy are None: unknown, not estimated."""
     if environment not in ENVIRONMENTS:
         raise ExperimentError("environment '%s' is not one of %s" % (environment, ", ".join(ENVIRONMENTS)))
     if channel not in CHANNELS:
@@ -132,15 +163,16 @@ def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=
         raise ExperimentError("link loss needs the packet-level radio (--channel radio)")
     return {"algorithm": algorithm, "setting": str(setting), "environment": environment,
             "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel,
-            "loss": float(loss)}
+            "loss": float(loss), "energy": bool(energy)}
 
 
 def run(p, snapshots=()):
     """One run: its result as a dict (what a result file holds)."""
     sim_dir = build(p["algorithm"], p["setting"])
+    charges, why = cpu_charges(p["algorithm"], p["setting"]) if p.get("energy") else (None, "not asked for")
     status_cls, traffic_cls = message_classes()
     with tempfile.TemporaryDirectory() as tmp:
-        res = simrun.batch(sim_dir, setting=setting_file(p["setting"]), environment=p["environment"],
+        res = simrun.batch(sim_dir, charges=charges, setting=setting_file(p["setting"]), environment=p["environment"],
                            rho=p["rho"], iterations=p["iterations"], seed=p["seed"],
                            channel=p["channel"], loss=p.get("loss") or None,
                            boot_spread=BOOT_SPREAD, window=WINDOW,
@@ -151,7 +183,20 @@ def run(p, snapshots=()):
         for m in range(1, motes + 1):
             with open(os.path.join(tmp, "mote-%d.bin" % m), "rb") as f:
                 streams[m] = f.read()
-    return result_of(p, res, streams, status_cls, traffic_cls)
+    out = result_of(p, res, streams, status_cls, traffic_cls)
+    out["cpu_energy"] = ("charged per handler run from %s" % os.path.relpath(charges, paths.ROOT)) if charges \
+        else "unknown: %s" % why
+    return out
+
+
+def _joules(text):
+    """A ledger figure, None where simapp had no CPU charges (nan)."""
+    x = float(text)
+    return None if x != x else x
+
+
+def _add(a, b):
+    return None if a is None or b is None else a + b
 
 
 def result_of(p, res, streams, status_cls, traffic_cls):
@@ -170,7 +215,7 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         s, r = sim[m], simrun.pairs(room[m])
         final = status[-1] if status else None
         for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
-            energy[part] += float(s[key])
+            energy[part] = _add(energy[part], _joules(s[key]))
         last_traffic, room_traffic = last_traffic_by_kind(traffic)
         for kind, t in last_traffic.items():
             k = kinds.setdefault(kind, dict({"kind": kind}, **{f: 0 for f in TRAFFIC_FIELDS}))
@@ -178,9 +223,11 @@ def result_of(p, res, streams, status_cls, traffic_cls):
                 k[field] += t[field]
         per_mote.append({
             "mote": m,
-            "energy_joules": {"total": float(s["energy_j"]), "cpu": float(s["cpu_j"]),
-                              "radio": float(s["radio_j"]), "led": float(s["led_j"])},
-            "seconds": {"cpu_active": float(s["cpu_active_s"]), "cpu_sleep": float(s["cpu_sleep_s"]),
+            "energy_joules": {"total": _joules(s["energy_j"]), "cpu": _joules(s["cpu_j"]),
+                              "radio": _joules(s["radio_j"]), "led": _joules(s["led_j"])},
+            "cpu_cycles": _joules(s["cpu_cycles"]),
+            "uncharged_task_runs": int(s["uncharged_runs"]),
+            "seconds": {"cpu_active": _joules(s["cpu_active_s"]), "cpu_sleep": _joules(s["cpu_sleep_s"]),
                         "radio_tx": float(s["radio_tx_s"]), "radio_rx": float(s["radio_rx_s"]),
                         "radio_off": float(s["radio_off_s"])},
             "radio": {"tx_packets": int(s["tx"]), "tx_bytes": int(s["tx_bytes"]), "rx_packets": int(s["rx"]),
@@ -276,9 +323,10 @@ def summarize(results, optimal):
         "median_convergence_iteration": statistics.median(conv) if conv else None,
         "mean_convergence_iteration": statistics.mean(conv) if conv else None,
         "messages_per_iteration": statistics.mean(r["messages"]["per_iteration"] for r in results),
-        "energy_joules_total": statistics.mean(r["energy_joules"]["total"] for r in results),
-        "energy_joules_parts": {part: statistics.mean(r["energy_joules"][part] for r in results)
+        "energy_joules_total": _mean_or_none(r["energy_joules"]["total"] for r in results),
+        "energy_joules_parts": {part: _mean_or_none(r["energy_joules"][part] for r in results)
                                 for part in ("cpu", "radio", "led")},
+        "cpu_energy": first.get("cpu_energy"),
         "mean_global_reward": statistics.mean(r["mean_global_reward"] for r in results),
         "greedy_optimal_fraction": statistics.mean(r["greedy_optimal_fraction"] for r in results),
         "cells": {k: statistics.mean(r["cells"][k] for r in results) for k in ("dark", "lit_once", "overlit")},
@@ -287,6 +335,11 @@ def summarize(results, optimal):
         "greedy_joint_actions": dict(sorted(finals.items(), key=lambda kv: (-kv[1], kv[0]))),
         "convergence_curve": convergence_curve(conv, n, first["iterations"]),
     }
+
+
+def _mean_or_none(values):
+    values = list(values)
+    return None if any(v is None for v in values) else statistics.mean(values)
 
 
 def convergence_curve(conv, runs, iterations, points=20):

@@ -34,6 +34,20 @@ def build(app, variables=None):
     return os.path.join(where.stdout.strip(), "sim")
 
 
+def handler_table(app, variables=None):
+    """`make mica2 handlers` for apps/<app> with make variables: the Mica2
+    image built and its handler table measured (again only if the image or
+    its sources changed); returns the image's directory."""
+    d = app_dir(app)
+    words = ["%s=%s" % kv for kv in sorted((variables or {}).items())]
+    done = subprocess.run(["make", "-s", "mica2", "handlers"] + words, cwd=d, capture_output=True, text=True)
+    if done.returncode != 0:
+        lines = (done.stderr.strip() or done.stdout.strip() or "no output").splitlines()
+        raise RunError("make mica2 handlers %s in %s failed: %s" % (" ".join(words), d, lines[-1]))
+    table = done.stdout.strip().splitlines()[-1].split()[-1]
+    return os.path.dirname(os.path.join(d, table))
+
+
 def batch(sim_dir, **options):
     """Runs simapp with --key value options; returns its `name: value` results
     (lines that start with "mote " are listed under "per_mote", and the other

@@ -129,11 +129,11 @@ def run_chip(room_image, mote_image, motes, seconds, seed=1, boot_spread=0.05, p
     return out
 
 
-def run_sim(sim_dir, motes, seconds, seed=1, boot_spread=0.05, channel="ideal"):
+def run_sim(sim_dir, motes, seconds, seed=1, boot_spread=0.05, channel="ideal", charges=None):
     """The testbed in the packet simulator: its results under "sim"."""
     with tempfile.TemporaryDirectory() as tmp:
         res = simrun.batch(sim_dir, motes=motes + 1, seconds=seconds, seed=seed, boot_spread=boot_spread,
-                           channel=channel, serial_dir=tmp, per_mote=True)
+                           channel=channel, serial_dir=tmp, per_mote=True, charges=charges)
         out = _collect(tmp, motes)
     out["sim"] = res
     return out
