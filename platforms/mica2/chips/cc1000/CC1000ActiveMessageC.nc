@@ -25,7 +25,7 @@ implementation {
   components CC1000ActiveMessageP as AM, CC1000CsmaP as Csma, CC1000SendReceiveP as Engine,
     CC1000ControlP as Control, CC1000SquelchP as Squelch,
     HplCC1000P, HplCC1000SpiP, HplCC1000RssiP, BusyWaitMicroC,
-    new AMHeaderP(TRUE) as Header, new RandomMlcgP() as BackoffRandom,
+    new AMHeaderP(TRUE) as Header, CC1000BackoffRandomP as BackoffRandom,
     new TimerMilliC() as SquelchTimer,
     ActiveMessageAddressC, MainC;
 
@@ -47,9 +47,7 @@ implementation {
   MainC.SoftwareInit -> Engine;
   MainC.SoftwareInit -> Squelch;
   MainC.SoftwareInit -> Csma;
-  /* The backoffs draw from a generator of their own: the application's
-   * RandomC sequence (a learner's exploration) then does not depend on its
-   * radio traffic, as in the simulator, whose MAC draws from the model. */
+  /* The backoffs draw from a generator of their own (CC1000BackoffRandomP). */
   MainC.SoftwareInit -> BackoffRandom;
 
   AM.SubSend -> Engine;
