@@ -343,10 +343,12 @@ def test_a_late_or_rebooted_mote_misses_only_the_iterations_it_was_away_for(ligh
     came before its radio listened, plus at most one for the boot itself
     (the first beacon it can hear may be a repeat, too late in the act
     window for its slot); mote 4, reset at 37.7 s, misses at most the one
-    it was in and one for the boot. Those are boot windows; the other motes
-    miss none there. Elsewhere the chip's channel loses an act now and then
-    on its own (the same run without late boot or reboot: mote 5 misses 1
-    of 150 with seed 1, none with seed 2): at most 2 such misses in all."""
+    it was in and one for the boot. Those are boot windows. The chip's
+    channel loses an act now and then on its own (the same run without late
+    boot or reboot: mote 5 misses 1 of 150 with seed 1, none with seed 2):
+    at most 2 such misses in all for the other motes, in a boot window or
+    not (a mote whose slot act was lost answers the repeat beacon at once,
+    as a joining mote does, and the two can collide)."""
     run, beacon, _ = lightgrid
     boot = lightgrid_boot_s
     # off (or held in reset) from..until, then booting for `boot`
@@ -366,12 +368,10 @@ def test_a_late_or_rebooted_mote_misses_only_the_iterations_it_was_away_for(ligh
     # what mote 3 had to miss: the two beacons before its boot
     assert len([k for k, t in beacon.items() if t < LATE_AT]) == 2
     assert set(missed(run, LATE)) >= {0, 1}
-    in_windows = windows[LATE] | windows[REBOOTED]
     sporadic = []
     for mote in range(1, 6):
         for k in missed(run, mote):
             if mote not in away or k not in windows[mote]:
-                assert k not in in_windows, ("mote %d missed iteration %d, in a boot window" % (mote, k))
                 sporadic.append((mote, k))
     assert len(sporadic) <= 2, sporadic
     tallies = run["room"]["motes"]

@@ -208,9 +208,9 @@ def test_spi_trace_holds_the_bytes_sent(fw, tmp_path):
     assert len(frames) == n.mote(1, "frames_sent") >= 10
     assert frames[0][:7] == bytes.fromhex("ffff0001042206")
     assert [f[7] << 8 | f[8] for f in frames] == list(range(len(frames)))
-    # every burst but the calibration's, which puts nothing on the air; the
-    # receiver only calibrated in TX
-    assert bursts == {1: n.mote(1, "tx_bursts") - 1, 2: 0} and n.mote(2, "tx_bursts") == 1
+    # every burst; the calibrations in TX, with PA_POW at 0, are none (the
+    # receiver only calibrated in TX)
+    assert bursts == {1: n.mote(1, "tx_bursts"), 2: 0} and n.mote(2, "tx_bursts") == 0
 
 
 def test_sync_found_at_varying_bit_offsets(fw, tmp_path):

@@ -62,6 +62,7 @@ struct frame {
 
 struct radio {
 	int mode, stopped;
+	int pa_on;		/* PA_POW non-zero: in TX the chip radiates */
 	uint64_t rx_since;
 	double rx_hz, tx_hz;
 	struct burst *cur;
@@ -432,8 +433,26 @@ void ch_mode(struct channel *ch, int m, int old_mode, int new_mode, uint64_t at)
 	r->mode = new_mode;
 	if (new_mode == CC_MODE_RX)
 		r->rx_since = at;
-	else if (new_mode == CC_MODE_TX)
+	else if (new_mode == CC_MODE_TX && r->pa_on)
 		start_burst(ch, m, at);
+}
+
+/* PA_POW 0 turns the power amplifier off: the firmware holds it there while
+ * it calibrates the TX synthesizer and for the 250 us a switch to TX takes
+ * to settle, so that nothing goes on the air then. A TX mode radiates only
+ * while PA_POW is not 0. */
+void ch_power(struct channel *ch, int m, int pa_on, uint64_t at)
+{
+	struct radio *r = &ch->r[m];
+	if (r->stopped || r->pa_on == pa_on)
+		return;
+	r->pa_on = pa_on;
+	if (r->mode != CC_MODE_TX)
+		return;
+	if (pa_on)
+		start_burst(ch, m, at);
+	else
+		end_burst(ch, m, at);
 }
 
 void ch_frequencies(struct channel *ch, int m, double rx_hz, double tx_hz)

@@ -68,6 +68,8 @@ void ch_set_loss_all(struct channel *ch, double p);
 /* Radio m changed mode (cc_mode values) at cycle `at`. */
 void ch_mode(struct channel *ch, int m, int old_mode, int new_mode, uint64_t at);
 /* Radio m's frequencies in Hz (0: not tuned). */
+/* PA_POW became zero (pa_on 0) or not at `at`: a TX mode radiates only with it on. */
+void ch_power(struct channel *ch, int m, int pa_on, uint64_t at);
 void ch_frequencies(struct channel *ch, int m, double rx_hz, double tx_hz);
 /* Radio m's byte tick at cycle T (RX or TX mode). spi_on: the MCU's SPI is
  * enabled, so tx_byte (the byte it last wrote to SPDR) goes on the air in

@@ -1110,8 +1110,8 @@ static void hook_access(void *ctx, int write, uint8_t addr, uint8_t value, uint6
 static void hook_config(void *ctx, uint8_t addr, uint64_t at)
 {
 	struct mote *mo = ctx;
-	(void)addr;
-	(void)at;
+	if (addr == CC_PA_POW)
+		ch_power(net.ch, mo->index, mo->cc.reg[CC_PA_POW] != 0, at);
 	ch_frequencies(net.ch, mo->index, cc_rx_frequency(&mo->cc), cc_tx_frequency(&mo->cc));
 }
 
@@ -1660,6 +1660,7 @@ static void power_off(struct mote *mo)
 {
 	uint64_t now = mo->avr->cycle;
 	cc_power_loss(&mo->cc, now);
+	ch_power(net.ch, mo->index, 0, now);	/* PA_POW at its power-on 0 */
 	mo->porta = mo->ddra = 0;
 	led_update(mo);
 	mo->powered = 0;
