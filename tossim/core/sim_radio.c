@@ -37,7 +37,7 @@ typedef struct delivery {
   int8_t strength;
 } delivery_t;
 
-enum { MAC_IDLE, MAC_BACKOFF, MAC_TX };
+enum { MAC_IDLE, MAC_BACKOFF, MAC_TURNAROUND, MAC_TX };
 
 typedef struct {
   uint8_t listening;
@@ -434,14 +434,24 @@ static void tx_end_handle(sim_event_t *e)
 static void mac_handle(sim_event_t *e)
 {
   radio_t *s = &radios[e->mote];
+  if (s->mac == MAC_TURNAROUND) {
+    start_tx(e->mote);
+    return;
+  }
   if (s->mac != MAC_BACKOFF || !s->pending)
     return;
-  if (s->audible > 0 && !ideal) {
+  if (ideal) {
+    start_tx(e->mote);
+    return;
+  }
+  if (s->audible > 0) {
     s->stats.congestion_backoffs++;
     sim_queue_insert(&s->mac_event, sim_time() + byte_ticks((sim_random32() & 0xf) + 1));
     return;
   }
-  start_tx(e->mote);
+  /* Clear: committed to send, on the air after the turnaround. */
+  s->mac = MAC_TURNAROUND;
+  sim_queue_insert(&s->mac_event, sim_time() + SIM_RADIO_TURNAROUND_TICKS);
 }
 
 void sim_radio_listen(int on)
@@ -495,7 +505,7 @@ void sim_radio_mote_off(int mote)
   r->listening_before_off = r->listening;
   r->listening = 0;
   r->rx_current = NULL;
-  if (r->mac == MAC_BACKOFF) {
+  if (r->mac == MAC_BACKOFF || r->mac == MAC_TURNAROUND) {
     sim_queue_cancel(&r->mac_event);
     tx_release(r->pending);
     r->pending = NULL;

@@ -6,7 +6,9 @@
  * A transmission occupies the air for its whole frame at 19.2 kbit/s
  * (preamble 6, sync 2, header, payload, CRC 2 bytes; unicast adds the CC1000
  * link-layer ack of 16 bytes). Before sending, a mote backs off 1-32 byte
- * times and then, while it hears the channel busy, 1-16 more (CC1000 CSMA).
+ * times and then, while it hears the channel busy, 1-16 more (CC1000 CSMA);
+ * found clear, the frame goes on the air a turnaround later
+ * (SIM_RADIO_TURNAROUND_TICKS), in which others still find it clear.
  * A receiver locks onto the first transmission it hears while listening; any
  * other transmission it hears before that one ends corrupts it (a collision)
  * and is itself lost. A frame that survives is still dropped with its link's
@@ -25,6 +27,12 @@
 #define SIM_RADIO_MAX_FRAME 255            /* header + payload; the length is a byte */
 #define SIM_RADIO_BROADCAST 0xffff
 #define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
+/* From the clear-channel reading to the carrier on the air: the RSSI sample
+ * (one ADC conversion, about 110 us) and the switch to TX, whose PA stays
+ * off for the 250 + 20 us the synthesizer takes to settle. A mote whose
+ * backoff ends within that time of another's finds the channel clear too,
+ * and the two frames collide, as on the chip. */
+#define SIM_RADIO_TURNAROUND_TICKS (3800000LL)  /* 380 us */
 
 typedef struct {
   uint64_t tx_packets, tx_bytes;
