@@ -68,6 +68,13 @@ def test_a_table_is_stale_when_the_image_or_a_source_changed(blink_image, tmp_pa
         handlers.table_for(str(copy))
 
 
+def test_a_table_is_stale_when_the_chip_harness_changed(blink_image, monkeypatch):
+    handlers.table_for(blink_image)
+    monkeypatch.setattr(handlers, "harness_hash", lambda: "0" * 64)
+    with pytest.raises(handlers.HandlerError, match="is stale: the chip harness .* changed since it was measured"):
+        handlers.table_for(blink_image)
+
+
 def test_charges_price_shared_tasks_by_the_simulators_ids(blink_image):
     sim_dir = simrun.build("Blink")
     table = handlers.table_for(blink_image)

@@ -142,7 +142,7 @@ def measure(image_dir, motes=1, seconds=10.0, peers=(), seed=1):
         units["second_powered"] += (m["cycles"] - m.get("cpu_off_cycles", 0)) / chip.CPU_HZ
         units["second_rx"] += m["radio_rx_cycles"] / chip.CPU_HZ
         units["second_tx"] += m["radio_tx_cycles"] / chip.CPU_HZ
-    return {"image": image_hash(image_dir), "sources": sources(app_c), "motes": motes, "seconds": seconds,
+    return {"image": image_hash(image_dir), "harness": harness_hash(), "sources": sources(app_c), "motes": motes, "seconds": seconds,
             "peers": _peer_words(peers), "units": units, "handlers": handlers}
 
 
@@ -158,6 +158,7 @@ def _peer_words(peers):
 def write(table, path):
     lines = [TABLE_MAGIC,
              "# image %s (sha256 of main.ihex)" % table["image"],
+             "# harness %s (sha256 of mica2-net's sources)" % table["harness"],
              "# motes %d" % table["motes"],
              "# seconds %r" % float(table["seconds"])]
     lines += ["# peer %s" % p for p in table["peers"]]
@@ -176,8 +177,8 @@ def write(table, path):
 def read(path):
     if not os.path.isfile(path):
         raise HandlerError("no handler table %s" % path)
-    table = {"sources": [], "units": {}, "handlers": {}, "image": None, "peers": [], "motes": None,
-             "seconds": None}
+    table = {"sources": [], "units": {}, "handlers": {}, "image": None, "harness": None, "peers": [],
+             "motes": None, "seconds": None}
     with open(path) as f:
         text = f.read().splitlines()
     if not text or text[0] != TABLE_MAGIC:
@@ -189,6 +190,8 @@ def read(path):
                 table["image"] = words[2]
             elif line.startswith("# source "):
                 table["sources"].append((words[3], words[2]))
+            elif line.startswith("# harness "):
+                table["harness"] = words[2]
             elif line.startswith("# motes "):
                 table["motes"] = int(words[2])
             elif line.startswith("# seconds "):
@@ -209,6 +212,18 @@ def read(path):
     return table
 
 
+def harness_hash():
+    """The hash of the chip harness's sources: the instrument a table was
+    measured with (a changed CC1000 model or channel measures anew)."""
+    h = hashlib.sha256()
+    for name in sorted(os.listdir(chip.HARNESS_DIR)):
+        if name.endswith((".c", ".h")):
+            h.update(name.encode() + b"\0")
+            with open(os.path.join(chip.HARNESS_DIR, name), "rb") as f:
+                h.update(f.read())
+    return h.hexdigest()
+
+
 def image_hash(image_dir):
     """The hash of what the image puts in flash (main.ihex: .text and .data).
     The ELF itself differs from build to build: nesC names parameters after
@@ -223,6 +238,8 @@ def stale_reason(table, image_dir):
         return "its image %s is gone" % image
     if image_hash(image_dir) != table["image"]:
         return "the image in %s changed since it was measured" % image_dir
+    if harness_hash() != table["harness"]:
+        return "the chip harness (%s) changed since it was measured" % os.path.relpath(chip.HARNESS_DIR, paths.ROOT)
     for rel, sha in table["sources"]:
         full = os.path.join(paths.ROOT, rel)
         if not os.path.isfile(full):
