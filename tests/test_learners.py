@@ -102,12 +102,16 @@ def test_twenty_percent_loss_neither_crashes_nor_stalls(lossy_runs, learner):
 
 @pytest.mark.parametrize("learner", ["gr", "optdrl", "fmq"])
 def test_a_lost_reward_is_counted_as_missed(lossy_runs, learner):
-    # Everyone waits for everyone's reward, so every reward frame lost at a
-    # mote is one the mote missed.
+    # Everyone waits for everyone's reward, so every reward frame a mote's
+    # radio did not deliver (lost on the link, collided at it, or arriving
+    # while it sent) is one the mote missed: all rewards go out at once, and
+    # CSMA's turnaround lets some of them collide.
     r = lossy_runs[learner]
-    lost = sum(m["radio"]["rx_lost"] for m in r["motes"])
+    undelivered = sum(m["radio"]["rx_lost"] + m["radio"]["rx_collided"] + m["radio"]["rx_missed"]
+                      for m in r["motes"])
     missed = sum(k["missed"] for k in r["messages"]["by_kind"])
-    assert missed == lost
+    assert missed == undelivered
+    assert sum(m["radio"]["rx_collided"] for m in r["motes"]) > 0
 
 
 def _avr_preprocess(learner, setting):
