@@ -47,11 +47,12 @@ def pair(case):
     return _pairs[case]
 
 
-# LightGrid CQL's LEDs are left out: on the chip, 12 % of CQL's messages are
-# lost to collisions (the CC1000's CSMA lets motes that start within a byte
-# of each other collide), the packet simulator's CSMA loses none, so the two
-# learn differently and light different levels (0.57 of the chip's LED
-# energy over 100 iterations). That is the radio model's, not the ledger's.
+# LightGrid CQL's LEDs are left out: on the chip a mote misses about a
+# quarter of CQL's neighbour messages to collisions (five motes answer the
+# same message at once), in the packet simulator about a fifth; lost
+# messages change what CQL learns, so the two light different levels (0.76
+# of the chip's LED energy over 100 iterations). The ledger is exact for the
+# levels lit; the learning is what differs.
 @pytest.mark.parametrize("case,components", [("blink", energy.COMPONENTS),
                                              ("serialcounter", energy.COMPONENTS),
                                              ("radiocounter", energy.COMPONENTS),

@@ -80,7 +80,8 @@ def test_csma_defers_when_the_channel_is_busy(sim_app):
     s0, s2 = t.getNode(0).radioStats(), t.getNode(2).radioStats()
     sent = s0["tx_packets"] + s2["tx_packets"]
     assert s0["congestion_backoffs"] + s2["congestion_backoffs"] > 0.3 * sent
-    # Only backoffs ending in the same 1/32 slot can still collide.
+    # Only backoffs ending within the turnaround (800 us, about 2 of the 32
+    # byte times) of each other can still collide.
     assert t.getNode(1).radioStats()["rx_collided"] < 0.1 * sent
 
 

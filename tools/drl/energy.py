@@ -102,7 +102,7 @@ def _lightgrid_pair(learner, iterations):
     room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
     charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
     seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
-    sim = testbed.run_sim(sim_dir, 5, seconds, charges=charges)
+    sim = testbed.run_sim(sim_dir, 5, seconds, channel="radio", charges=charges)
     sims = [sim_ledger(simrun_pairs(line)) for line in sim["sim"]["per_mote"]
             if not line.startswith("mote 0:")]
     run = testbed.run_chip(room_image, mote_image, 5, seconds)
@@ -138,7 +138,7 @@ def bench(out=print):
         out("energy_%s_cpu_active_cycles_chip: %.0f" % (name, real["cpu_active_cycles"]))
         out("energy_%s_cpu_active_ratio: %.3f" % (name, sim["cpu_active_cycles"] / real["cpu_active_cycles"]))
     out("figures: joules per mote (the mean over the motes; LightGrid: the five motes, not the room node), "
-        "packet simulator against the simulated chip for the same firmware and time; Blink and "
+        "packet simulator (its packet radio) against the simulated chip for the same firmware and time; Blink and "
         "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2; "
         "the simulator charges CPU cycles per handler run from each image's handler table (make mica2 handlers: "
         "Blink and SerialCounter 5 s, RadioCounter 5 s on two motes, LightGrid 30 iterations)")

@@ -48,6 +48,8 @@ typedef struct {
   int rx_ok;
   tx_t *pending;            /* the frame in backoff or on the air */
   sim_event_t mac_event;
+  uint8_t frozen;           /* its backoff waits while it hears a frame ... */
+  sim_time_t backoff_left;  /* ... with this much of it left */
   link_t *links;
   int n_links, cap_links;
   sim_radio_stats_t stats;
@@ -373,6 +375,14 @@ static void start_tx(int src)
     r->audible++;
     if (ideal)
       continue;
+    if (r->mac == MAC_BACKOFF && !r->frozen && sim_event_queued(&r->mac_event)) {
+      /* The CC1000's backoff counts idle byte times only: it stops while a
+       * frame is heard and goes on with what is left when it ends. */
+      r->backoff_left = r->mac_event.time - sim_time();
+      sim_queue_cancel(&r->mac_event);
+      r->frozen = 1;
+      r->stats.congestion_backoffs++;
+    }
     if (r->mac == MAC_TX) {
       r->stats.rx_missed++;
     } else if (r->rx_current) {
@@ -398,6 +408,15 @@ static void tx_end_handle(sim_event_t *e)
     radio_t *r = &radios[h->dst];
     int received = 0;
     r->audible--;
+    if (r->frozen && r->audible == 0) {
+      r->frozen = 0;
+      if (r->mac == MAC_BACKOFF) {
+        /* Caught at the very end of its backoff, its channel reading was
+         * cut short: it backs off anew, as after a busy reading. */
+        sim_time_t left = r->backoff_left > 0 ? r->backoff_left : byte_ticks((sim_random32() & 0xf) + 1);
+        sim_queue_insert_for(&r->mac_event, h->dst, sim_time() + left);
+      }
+    }
     if (ideal) {
       received = r->listening;
       if (!received)
@@ -491,6 +510,7 @@ int sim_radio_cancel(void)
   if (s->mac != MAC_BACKOFF)
     return -1;   /* nothing pending, or already on the air */
   sim_queue_cancel(&s->mac_event);
+  s->frozen = 0;
   tx_release(s->pending);
   s->pending = NULL;
   s->mac = MAC_IDLE;
@@ -507,6 +527,7 @@ void sim_radio_mote_off(int mote)
   r->rx_current = NULL;
   if (r->mac == MAC_BACKOFF || r->mac == MAC_TURNAROUND) {
     sim_queue_cancel(&r->mac_event);
+    r->frozen = 0;
     tx_release(r->pending);
     r->pending = NULL;
     r->mac = MAC_IDLE;

@@ -8,7 +8,9 @@
  * link-layer ack of 16 bytes). Before sending, a mote backs off 1-32 byte
  * times and then, while it hears the channel busy, 1-16 more (CC1000 CSMA);
  * found clear, the frame goes on the air a turnaround later
- * (SIM_RADIO_TURNAROUND_TICKS), in which others still find it clear.
+ * (SIM_RADIO_TURNAROUND_TICKS), in which others still find it clear. A
+ * backoff waits while its mote hears a frame and goes on with what is left
+ * when the channel clears (the CC1000 counts idle byte times only).
  * A receiver locks onto the first transmission it hears while listening; any
  * other transmission it hears before that one ends corrupts it (a collision)
  * and is itself lost. A frame that survives is still dropped with its link's
@@ -28,11 +30,14 @@
 #define SIM_RADIO_BROADCAST 0xffff
 #define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
 /* From the clear-channel reading to the carrier on the air: the RSSI sample
- * (one ADC conversion, about 110 us) and the switch to TX, whose PA stays
- * off for the 250 + 20 us the synthesizer takes to settle. A mote whose
+ * (one ADC conversion, about 110 us), the switch to TX, whose PA stays off
+ * for the 250 + 20 us the synthesizer takes to settle, and the wait for the
+ * byte clock to send the first preamble byte (up to 417 us). A mote whose
  * backoff ends within that time of another's finds the channel clear too,
- * and the two frames collide, as on the chip. */
-#define SIM_RADIO_TURNAROUND_TICKS (3800000LL)  /* 380 us */
+ * and the two frames collide, as on the chip. (CQL on Setting 2, 100
+ * iterations: a mote misses 75-90 of its 400 neighbour messages with 800 us,
+ * 95-102 on the chip network; RadioCounter's deliveries within 5 %.) */
+#define SIM_RADIO_TURNAROUND_TICKS (8000000LL)  /* 800 us */
 
 typedef struct {
   uint64_t tx_packets, tx_bytes;
@@ -40,7 +45,7 @@ typedef struct {
   uint64_t rx_collided;   /* lost at this receiver to an overlapping frame */
   uint64_t rx_lost;       /* dropped by the link's loss probability */
   uint64_t rx_missed;     /* arrived while transmitting or already receiving */
-  uint64_t congestion_backoffs;
+  uint64_t congestion_backoffs;   /* times its CSMA waited for a busy channel */
   uint64_t acked;
 } sim_radio_stats_t;
 
