@@ -263,3 +263,17 @@ def test_report_without_runs_says_so(tmp_path):
 def test_loss_needs_the_radio(tmp_path):
     done = run([LIGHTGRID, "run", "--loss", "0.2", "--out", str(tmp_path)])
     assert done.returncode == 2 and "needs the packet-level radio" in done.stderr
+
+
+def test_report_energy_splits_cpu_radio_and_leds(tmp_path):
+    done = run([LIGHTGRID, "run", "-a", "il,central", "-s", "2", "--runs", "1", "-n", "500", "--quiet",
+                "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    done = run([LIGHTGRID, "report", "--energy", "--out", str(tmp_path)])
+    assert done.returncode == 0, done.stderr
+    rows = {l.split(" | ")[0][2:]: l.split(" | ")[1].rstrip(" |") for l in done.stdout.splitlines()
+            if l.startswith("| il ") or l.startswith("| central ")}
+    total, parts = rows["il"].split(" (")
+    cpu, radio, leds = (float(x) for x in parts.rstrip(")").split(" + "))
+    assert abs(float(total) - (cpu + radio + leds)) <= 1.5 and cpu > 0 and radio > 0 and leds > 0
+    assert rows["central"].startswith("CPU unknown + ")

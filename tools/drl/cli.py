@@ -231,6 +231,9 @@ def cmd_watch(args):
 
 def cmd_report(args):
     summaries = report.load_summaries(args.out)
+    if args.energy:
+        report.energy_markdown(summaries, sys.stdout)
+        return
     table = report.rows(summaries)
     (report.csv if args.format == "csv" else report.markdown)(table, sys.stdout)
     if args.png:
@@ -407,6 +410,8 @@ def parser():
                    help="the directory `lightgrid run` wrote to (default: results/)")
     t.add_argument("--format", choices=("markdown", "csv"), default="markdown")
     t.add_argument("--png", help="also draw the runs converged against iterations into this PNG")
+    t.add_argument("--energy", action="store_true",
+                   help="the energy table instead: all motes' joules per learner and setting, CPU, radio, LEDs")
     t.set_defaults(func=cmd_report)
 
     c = sub.add_parser("chip", help="Mica2 firmware images on simulated chips (simavr, CC1000 model, "

@@ -82,6 +82,38 @@ def csv(table, out):
         out.write(",".join("" if r[k] is None else str(r[k]) for k in keys) + "\n")
 
 
+def energy_markdown(summaries, out):
+    """The motes' energy over each run, split into CPU, radio and LEDs: a row
+    per learner, a column per setting, a table per environment."""
+    cases = {}
+    for s in summaries:
+        env = (s["environment"], s.get("rho"), s["channel"], s["iterations"])
+        cases.setdefault(env, {})[(s["algorithm"], str(s["setting"]))] = s
+    for (name, rho, channel, iterations), by in cases.items():
+        settings = sorted({k[1] for k in by}, key=lambda x: (not x.isdigit(), int(x) if x.isdigit() else 0, x))
+        learners = sorted({k[0] for k in by}, key=lambda a: (ORDER.index(a) if a in ORDER else 99, a))
+        out.write("%s environment%s, %s channel, %d iterations: joules of all motes, total (CPU + radio + "
+                  "LEDs), the mean of the runs\n\n" % (name, " (rho %g)" % rho if rho is not None else "",
+                                                        channel, iterations))
+        out.write("| learner | " + " | ".join("setting %s" % x for x in settings) + " |\n")
+        out.write("|" + " --- |" * (len(settings) + 1) + "\n")
+        for a in learners:
+            cells = []
+            for x in settings:
+                s = by.get((a, x))
+                if s is None:
+                    cells.append("")
+                    continue
+                p = s["energy_joules_parts"]
+                if s["energy_joules_total"] is None:
+                    cells.append("CPU unknown + %.0f + %.0f" % (p["radio"], p["led"]))
+                else:
+                    cells.append("%.0f (%.0f + %.0f + %.0f)" % (s["energy_joules_total"], p["cpu"], p["radio"],
+                                                               p["led"]))
+            out.write("| %s | %s |\n" % (a, " | ".join(cells)))
+        out.write("\n")
+
+
 def convergence_plot(summaries, path):
     import matplotlib
     matplotlib.use("Agg")
