@@ -114,11 +114,14 @@ def test_cpu_energy_is_charged_from_the_chip_or_unknown(short_run):
     for m in short_run["motes"]:
         assert m["cpu_cycles"] > 0 and m["uncharged_task_runs"] == 0
         assert 0 < m["seconds"]["cpu_active"] < 0.2 * (m["seconds"]["cpu_active"] + m["seconds"]["cpu_sleep"])
+        # the mote's own report of its CPU time (ActivityTime) is the ledger's
+        assert m["final_report"]["cpu_ms"] == pytest.approx(1000 * m["seconds"]["cpu_active"], rel=0.01)
     # Without, the CPU and the total are unknown; the radio and LEDs are not.
     r = experiment.run(experiment.params("il", "2", iterations=300, seed=3))
     assert r["cpu_energy"] == "unknown: not asked for"
     assert r["energy_joules"]["cpu"] is None and r["energy_joules"]["total"] is None
     assert r["energy_joules"]["led"] > 0
+    assert all(m["final_report"]["cpu_ms"] == 0xFFFFFFFF for m in r["motes"])   # ACTIVITY_TIME_UNKNOWN
     # The centralized learner has no Mica2 image to measure.
     assert experiment.cpu_charges("central", "2")[1].startswith("the centralized learner does not run on a Mica2")
 

@@ -5,6 +5,8 @@ module SimActivityTimeP @safe() {
 }
 implementation {
   uint32_t toMs(double seconds) {
+    if (!(seconds >= 0))
+      return ACTIVITY_TIME_UNKNOWN;    /* NaN: no charge table loaded */
     return (uint32_t)(seconds * 1000.0);
   }
 
