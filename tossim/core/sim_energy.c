@@ -60,10 +60,35 @@ int sim_energy_init(int motes)
   return 0;
 }
 
-static int charge_error(const char *path, int line, const char *what, const char *text)
+#define CHARGES_MAGIC "# simulator charge table 1"
+
+/* One `unit NAME CYCLES` or `task ID CYCLES` line into the tables: NULL, or
+ * what is wrong with it. */
+static const char *charge_line(const char *text, double *units, double *tasks)
 {
-  sim_set_error("charge table %s, line %d: %s: '%s'", path, line, what, text);
-  return -1;
+  char kind[16], name[64], extra;
+  double cycles;
+  if (sscanf(text, "%15s %63s %lf %c", kind, name, &cycles, &extra) != 3 || !(cycles >= -1))
+    return "not 'unit NAME CYCLES' or 'task ID CYCLES'";
+  if (strcmp(kind, "task") == 0) {
+    char *end;
+    long id = strtol(name, &end, 10);
+    if (*end || id < 0 || id >= SIM_TASK_IDS)
+      return "no such task id";
+    tasks[id] = cycles < 0 ? NAN : cycles;
+    return NULL;
+  }
+  if (strcmp(kind, "unit") != 0)
+    return "not 'unit NAME CYCLES' or 'task ID CYCLES'";
+  int u = 0;
+  while (u < SIM_UNITS && !(unit_names[u] && strcmp(unit_names[u], name) == 0))
+    u++;
+  if (u == SIM_UNITS)
+    return "no such unit";
+  if (cycles < 0)
+    return "a unit's cycles are measured";
+  units[u] = cycles;
+  return NULL;
 }
 
 int sim_energy_load_charges(const char *path)
@@ -71,6 +96,7 @@ int sim_energy_load_charges(const char *path)
   FILE *f = fopen(path, "r");
   char text[512];
   int line = 0;
+  const char *wrong = NULL;
   if (!f) {
     sim_set_error("cannot read the charge table %s: %s", path, strerror(errno));
     return -1;
@@ -78,54 +104,26 @@ int sim_energy_load_charges(const char *path)
   double units[SIM_UNITS] = { 0 }, tasks[SIM_TASK_IDS];
   for (int i = 0; i < SIM_TASK_IDS; i++)
     tasks[i] = NAN;
-  int ok = 0;
-  while (fgets(text, sizeof text, f)) {
+  while (!wrong && fgets(text, sizeof text, f)) {
     line++;
     size_t n = strlen(text);
     if (n == sizeof text - 1 && text[n - 1] != '\n') {
-      fclose(f);
-      return charge_error(path, line, "longer than 510 characters", "...");
+      wrong = "longer than 510 characters";
+      strcpy(text, "...");
+      break;
     }
     text[strcspn(text, "\r\n")] = 0;
-    if (text[0] == '#' || text[0] == 0) {
-      if (line == 1 && strcmp(text, "# simulator charge table 1") == 0)
-        ok = 1;
-      continue;
-    }
-    if (!ok) {
-      fclose(f);
-      return charge_error(path, line, "not a charge table (line 1 is not '# simulator charge table 1')", text);
-    }
-    char kind[16], name[64], extra;
-    double cycles;
-    if (sscanf(text, "%15s %63s %lf %c", kind, name, &cycles, &extra) != 3 || !(cycles >= -1)) {
-      fclose(f);
-      return charge_error(path, line, "not 'unit NAME CYCLES' or 'task ID CYCLES'", text);
-    }
-    if (strcmp(kind, "task") == 0) {
-      char *end;
-      long id = strtol(name, &end, 10);
-      if (*end || id < 0 || id >= SIM_TASK_IDS) {
-        fclose(f);
-        return charge_error(path, line, "no such task id", text);
-      }
-      tasks[id] = cycles < 0 ? NAN : cycles;
-    } else if (strcmp(kind, "unit") == 0) {
-      int u = 0;
-      while (u < SIM_UNITS && !(unit_names[u] && strcmp(unit_names[u], name) == 0))
-        u++;
-      if (u == SIM_UNITS || cycles < 0) {
-        fclose(f);
-        return charge_error(path, line, u == SIM_UNITS ? "no such unit" : "a unit's cycles are measured", text);
-      }
-      units[u] = cycles;
-    } else {
-      fclose(f);
-      return charge_error(path, line, "not 'unit NAME CYCLES' or 'task ID CYCLES'", text);
-    }
+    if (line == 1 && strcmp(text, CHARGES_MAGIC) != 0)
+      wrong = "not a charge table (line 1 is not '" CHARGES_MAGIC "')";
+    else if (text[0] != '#' && text[0] != 0)
+      wrong = charge_line(text, units, tasks);
   }
   fclose(f);
-  if (!ok) {
+  if (wrong) {
+    sim_set_error("charge table %s, line %d: %s: '%s'", path, line, wrong, text);
+    return -1;
+  }
+  if (line == 0) {
     sim_set_error("charge table %s is empty", path);
     return -1;
   }
@@ -134,8 +132,6 @@ int sim_energy_load_charges(const char *path)
   charges_loaded = 1;
   return 0;
 }
-
-int sim_energy_has_charges(void) { return charges_loaded; }
 
 static void close_radio(ledger_t *l, sim_time_t t)
 {

@@ -73,7 +73,6 @@ void sim_energy_wake_source(int mote, uint8_t source, int on);
  * -1: not measured), `#` comments. 0 on success; -1 with sim_error() set
  * naming the file and line. */
 int sim_energy_load_charges(const char *path);
-int sim_energy_has_charges(void);
 void sim_energy_report(int mote, sim_energy_report_t *out);
 
 #endif

@@ -113,7 +113,6 @@ def _bind(lib):
         "sim_radio_airtime": (ctypes.c_int64, [ctypes.c_uint8, ctypes.c_int]),
         "sim_energy_report": (None, [ctypes.c_int, ctypes.POINTER(_EnergyReport)]),
         "sim_energy_load_charges": (ctypes.c_int, [ctypes.c_char_p]),
-        "sim_energy_has_charges": (ctypes.c_int, []),
         "sim_serial_output": (ctypes.POINTER(ctypes.c_uint8), [ctypes.c_int, ctypes.POINTER(ctypes.c_size_t)]),
         "sim_serial_clear": (None, [ctypes.c_int]),
         "sim_serial_inject": (ctypes.c_int, [ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t, ctypes.c_int64]),
