@@ -74,18 +74,14 @@ def cmd_sim(args):
             with open(os.path.join(tmp, "mote-%d.bin" % m), "rb") as f:
                 records, _ = dump.decode_stream(f.read(), cls)
             reports[m] = records[-1] if records else None
-    energy = {}
-    for line in res["per_mote"]:
-        head, rest = line.split(": ", 1)
-        words = rest.split()
-        energy[int(head.split()[1])] = dict(zip(words[::2], words[1::2]))
+    energy = simrun.per_mote(res)
     summary = {
         "motes": args.motes, "seconds": args.seconds, "seed": args.seed, "channel": args.channel,
         "loss": args.loss, "events": int(res["events"]), "wall_seconds": float(res["wall_seconds"]),
         "tx_packets": int(res["tx_packets"]), "rx_packets": int(res["rx_packets"]),
         "rx_collided": int(res["rx_collided"]), "rx_lost": int(res["rx_lost"]),
-        "energy_joules_total": experiment._joules(res["energy_joules_total"]),
-        "per_mote": [{"mote": m, "report": reports[m], "energy_joules": experiment._joules(energy[m]["energy_j"])}
+        "energy_joules_total": simrun.figure(res["energy_joules_total"]),
+        "per_mote": [{"mote": m, "report": reports[m], "energy_joules": simrun.figure(energy[m]["energy_j"])}
                      for m in range(args.motes)],
     }
     if args.json:

@@ -88,7 +88,7 @@ def _app_pair(app, motes, seconds):
     sim_dir = simrun.build(app)
     charges = handlers.charge_file(simrun.handler_table(app), sim_dir)
     res = simrun.batch(sim_dir, motes=motes, seconds=seconds, boot_spread=0, per_mote=True, charges=charges)
-    sims = [sim_ledger(simrun.pairs(line.split(": ", 1)[1])) for line in res["per_mote"]]
+    sims = [sim_ledger(fields) for fields in simrun.per_mote(res).values()]
     chip._make(d, app + " for mica2", goal="mica2")
     elf = os.path.join(d, "build", "mica2", "main.exe")
     report = chip.run(["0-%d=%s" % (motes - 1, elf)] if motes > 1 else ["0=%s" % elf], seconds)
@@ -103,16 +103,10 @@ def _lightgrid_pair(learner, iterations):
     charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
     seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
     sim = testbed.run_sim(sim_dir, 5, seconds, channel="radio", charges=charges)
-    sims = [sim_ledger(simrun_pairs(line)) for line in sim["sim"]["per_mote"]
-            if not line.startswith("mote 0:")]
+    sims = [sim_ledger(fields) for mote, fields in simrun.per_mote(sim["sim"]).items() if mote != 0]
     run = testbed.run_chip(room_image, mote_image, 5, seconds)
     chips = [chip_ledger(m) for m in run["chip"]["per_mote"] if m["id"] != 0]
     return _mean(sims), _mean(chips)
-
-
-def simrun_pairs(line):
-    from . import simrun
-    return simrun.pairs(line.split(": ", 1)[1])
 
 
 CASES = (("blink", lambda: _app_pair("Blink", 1, 10.0)),

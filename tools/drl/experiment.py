@@ -189,22 +189,13 @@ def run(p, snapshots=()):
     return out
 
 
-def _joules(text):
-    """A ledger figure, None where simapp had no CPU charges (nan)."""
-    x = float(text)
-    return None if x != x else x
-
-
 def _add(a, b):
     return None if a is None or b is None else a + b
 
 
 def result_of(p, res, streams, status_cls, traffic_cls):
     setting_name = res["setting"]
-    sim = {}
-    for line in res["per_mote"]:
-        head, rest = line.split(": ", 1)
-        sim[int(head.split()[1])] = simrun.pairs(rest)
+    sim = simrun.per_mote(res)
     room = dict(res.get("room mote", []))
     per_mote, corrupt = [], 0
     energy = {"total": 0.0, "cpu": 0.0, "radio": 0.0, "led": 0.0}
@@ -215,7 +206,7 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         s, r = sim[m], simrun.pairs(room[m])
         final = status[-1] if status else None
         for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
-            energy[part] = _add(energy[part], _joules(s[key]))
+            energy[part] = _add(energy[part], simrun.figure(s[key]))
         last_traffic, room_traffic = last_traffic_by_kind(traffic)
         for kind, t in last_traffic.items():
             k = kinds.setdefault(kind, dict({"kind": kind}, **{f: 0 for f in TRAFFIC_FIELDS}))
@@ -223,11 +214,11 @@ def result_of(p, res, streams, status_cls, traffic_cls):
                 k[field] += t[field]
         per_mote.append({
             "mote": m,
-            "energy_joules": {"total": _joules(s["energy_j"]), "cpu": _joules(s["cpu_j"]),
-                              "radio": _joules(s["radio_j"]), "led": _joules(s["led_j"])},
-            "cpu_cycles": _joules(s["cpu_cycles"]),
+            "energy_joules": {"total": simrun.figure(s["energy_j"]), "cpu": simrun.figure(s["cpu_j"]),
+                              "radio": simrun.figure(s["radio_j"]), "led": simrun.figure(s["led_j"])},
+            "cpu_cycles": simrun.figure(s["cpu_cycles"]),
             "uncharged_task_runs": int(s["uncharged_runs"]),
-            "seconds": {"cpu_active": _joules(s["cpu_active_s"]), "cpu_sleep": _joules(s["cpu_sleep_s"]),
+            "seconds": {"cpu_active": simrun.figure(s["cpu_active_s"]), "cpu_sleep": simrun.figure(s["cpu_sleep_s"]),
                         "radio_tx": float(s["radio_tx_s"]), "radio_rx": float(s["radio_rx_s"]),
                         "radio_off": float(s["radio_off_s"])},
             "radio": {"tx_packets": int(s["tx"]), "tx_bytes": int(s["tx_bytes"]), "rx_packets": int(s["rx"]),

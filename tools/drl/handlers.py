@@ -122,11 +122,10 @@ def measure(image_dir, motes=1, seconds=10.0, peers=(), seed=1):
         first = max(first, max(int(i) for i in ids.split("-")) + 1)
     mine = "%d-%d" % (first, first + motes - 1) if motes > 1 else "%d" % first
     report = chip.run(list(peers) + ["%s=%s" % (mine, image)], seconds, seed=seed, handlers=[mine])
-    handled = [m for m in report["per_mote"] if first <= m["id"] < first + motes]
-    crashed = [m["id"] for m in handled if m.get("state", "running") not in ("running", "finished")]
-    if report.get("exit_status") or crashed:
+    if report["exit_status"]:              # 1 when a mote crashed
         raise HandlerError("measuring %s: a mote stopped on the chip: %s"
-                           % (image, "; ".join(report.get("errors") or ["mote %s" % crashed])))
+                           % (image, "; ".join(report["errors"] or ["no reason given"])))
+    handled = [m for m in report["per_mote"] if first <= m["id"] < first + motes]
     names = {v: k for k, v in tasks(app_c).items()}
     handlers, units = {}, dict.fromkeys(SECOND_UNITS, 0.0)
     for m in handled:
@@ -142,8 +141,8 @@ def measure(image_dir, motes=1, seconds=10.0, peers=(), seed=1):
         units["second_powered"] += (m["cycles"] - m.get("cpu_off_cycles", 0)) / chip.CPU_HZ
         units["second_rx"] += m["radio_rx_cycles"] / chip.CPU_HZ
         units["second_tx"] += m["radio_tx_cycles"] / chip.CPU_HZ
-    return {"image": image_hash(image_dir), "harness": harness_hash(), "sources": sources(app_c), "motes": motes, "seconds": seconds,
-            "peers": _peer_words(peers), "units": units, "handlers": handlers}
+    return {"image": image_hash(image_dir), "harness": harness_hash(), "sources": sources(app_c),
+            "motes": motes, "seconds": seconds, "peers": _peer_words(peers), "units": units, "handlers": handlers}
 
 
 def _peer_words(peers):
@@ -168,9 +167,14 @@ def write(table, path):
     for key in sorted(table["handlers"]):
         runs, cycles = table["handlers"][key]
         lines.append("%s\t%d\t%d\t%.1f" % (key, runs, cycles, cycles / runs if runs else 0.0))
+    _write_whole(path, "\n".join(lines) + "\n")
+
+
+def _write_whole(path, text):
+    """path holds text, or its old content if the write fails part-way."""
     tmp = path + ".tmp.%d" % os.getpid()
     with open(tmp, "w") as f:
-        f.write("\n".join(lines) + "\n")
+        f.write(text)
     os.replace(tmp, path)
 
 
@@ -294,7 +298,7 @@ def platform_map(path=MAP_PATH):
                 aliases[words[0]] = words[2]
             elif len(words) == 3 and words[1] == "counted-by" and words[0] in EVENT_UNITS:
                 counters[words[0]] = words[2]
-            elif len(words) in (2, 3) and words[1] in EVENT_UNITS + SECOND_UNITS + ("wakeup",) \
+            elif len(words) in (2, 3) and words[1] in EVENT_UNITS + SECOND_UNITS \
                     and (len(words) == 2 or words[2] == "per-run"):
                 rules[words[0]] = (words[1], len(words) == 3)
             else:
@@ -369,12 +373,14 @@ def charge_file(image_dir, sim_dir):
     table = table_for(image_dir)
     text, _ = charges(table, os.path.join(sim_dir, "app.c"))
     path = os.path.join(sim_dir, "charges-%s.tsv" % table["image"][:12])
-    if not (os.path.isfile(path) and open(path).read() == text):
-        tmp = path + ".tmp.%d" % os.getpid()
-        with open(tmp, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
+    if not os.path.isfile(path) or _read_text(path) != text:
+        _write_whole(path, text)
     return path
+
+
+def _read_text(path):
+    with open(path) as f:
+        return f.read()
 
 
 def main(argv=None):

@@ -76,6 +76,22 @@ def batch(sim_dir, **options):
     return results
 
 
+def per_mote(res):
+    """{mote id: {field: text}} from a batch() result's "mote N: ..." lines."""
+    out = {}
+    for line in res["per_mote"]:
+        head, rest = line.split(": ", 1)
+        out[int(head.split()[1])] = pairs(rest)
+    return out
+
+
+def figure(text):
+    """A ledger figure of simapp's, None where it is NaN (the CPU's, without
+    a charge table)."""
+    x = float(text)
+    return None if x != x else x
+
+
 def pairs(value):
     """"a 1 b 2.5" -> {"a": "1", "b": "2.5"}: the words of a repeated line."""
     words = value.split()
