@@ -271,6 +271,7 @@ struct mote {
 	/* UART0 */
 	FILE *serial;
 	uint64_t uart_bytes;
+	uint64_t uart_tx_cycles;	/* shifting frames out, at the baud set then */
 
 	/* radio */
 	struct cc1000 cc;
@@ -1033,6 +1034,7 @@ static void uart_out(struct avr_irq_t *irq, uint32_t value, void *param)
 	struct mote *mo = param;
 	(void)irq;
 	mo->uart_bytes++;
+	mo->uart_tx_cycles += mica2_uart0_frame_cycles(mo->avr);
 	if (mo->serial)
 		fputc((int)(value & 0xFF), mo->serial);
 }
@@ -1997,6 +1999,7 @@ static void report_mote(const struct mote *mo)
 	out_u64("frames_missed_weak", st->missed_weak);
 	out_u64("frames_missed_not_listening", st->missed_not_listening);
 	out_u64("uart_bytes", mo->uart_bytes);
+	out_u64("uart_tx_cycles", mo->uart_tx_cycles);
 	for (int i = 0; i < 3; i++) {
 		snprintf(name, sizeof(name), "led%d_changes", i);
 		out_u64(name, mo->led_changes[i]);
