@@ -1,4 +1,6 @@
-"""The per-mote energy ledger against the Mica2 currents of platform.md 2.1."""
+"""The per-mote energy ledger against the Mica2 currents of platform.md 2.1
+(and 2.2 for the CC1000's start-up states), written out here on their own so
+that a slip in platforms/mica2/Mica2Currents.h shows."""
 
 import math
 import re
@@ -8,6 +10,12 @@ from TOSSIM import SimError, Tossim
 
 V = 3.0
 MA_RX, MA_TX, MA_LED, MA_CPU, MA_IDLE, MA_SAVE = 7.03, 8.47, 2.2, 8.0, 3.2, 0.110
+MA_RADIO_DOWN, MA_CRYSTAL, MA_BIAS, MA_UART_TX = 0.0002, 0.06, 1.38, 0.055
+
+
+def radio_joules(e, ma_tx=MA_TX):
+    return (MA_RADIO_DOWN * e["radio_off_s"] + MA_CRYSTAL * e["radio_crystal_s"] + MA_BIAS * e["radio_bias_s"]
+            + MA_RX * e["radio_rx_s"] + ma_tx * e["radio_tx_s"]) / 1000 * V
 
 
 def test_radio_on_for_t_seconds_costs_current_times_3v_times_t(sim_app):
@@ -18,7 +26,15 @@ def test_radio_on_for_t_seconds_costs_current_times_3v_times_t(sim_app):
     # TestEnergy keeps the radio listening for 10240 binary ms after start-up.
     assert e["radio_rx_s"] == pytest.approx(10.0, abs=2e-3)
     assert e["radio_tx_s"] == 0
-    assert e["radio_j"] == pytest.approx(MA_RX / 1000 * V * e["radio_rx_s"], rel=1e-12)
+    # Its one start: 2 ms with only the crystal running, 200 us with the bias
+    # on too, as the CC1000 stack's start (platform.md 1.9).
+    assert e["radio_crystal_s"] == pytest.approx(2e-3, abs=1e-9)
+    assert e["radio_bias_s"] == pytest.approx(2e-4, abs=1e-9)
+    # Powered down the rest of the 30 s after boot.
+    powered = 30 - 123_456_789 / t.ticksPerSecond()
+    assert e["radio_off_s"] + e["radio_crystal_s"] + e["radio_bias_s"] + e["radio_rx_s"] == pytest.approx(
+        powered, rel=1e-9)
+    assert e["radio_j"] == pytest.approx(radio_joules(e), rel=1e-12)
 
 
 def charges(tmp_path, lines, name="charges.tsv"):
@@ -104,8 +120,8 @@ def test_transmitting_is_charged_at_the_tx_current(sim_app):
     sent = t.getNode(0).radioStats()["tx_packets"]
     airtime = t.radio().airtime(7 + 2) / t.ticksPerSecond()
     assert e["radio_tx_s"] == pytest.approx(sent * airtime, rel=1e-9)
-    assert e["radio_j"] == pytest.approx((MA_RX * e["radio_rx_s"] + MA_TX * e["radio_tx_s"]) / 1000 * V,
-                                         rel=1e-12)
+    assert e["radio_tx_ma"] == MA_TX          # the default preset's PA_POW, 0x0F
+    assert e["radio_j"] == pytest.approx(radio_joules(e), rel=1e-12)
     # the radio is on from start-up (2.2 ms after boot) to the end
     assert e["radio_rx_s"] + e["radio_tx_s"] == pytest.approx(20 - 2.2e-3 - 1e-7, abs=1e-6)
 
@@ -120,6 +136,12 @@ def test_a_uart_switched_on_keeps_the_cpu_in_idle(sim_app, tmp_path):
     e = t.getNode(0).energy()
     assert e["cpu_idle_s"] == pytest.approx(e["cpu_sleep_s"], rel=1e-12)
     assert e["cpu_power_save_s"] == 0
+    # The UART shifts each byte out in 10 bits at 57,600 baud, at its own current.
+    sent = len(t.getNode(0).serialOutput())
+    assert sent > 0 and e["uart_tx_s"] == pytest.approx(sent * 10 / 57600, rel=1e-6)   # whole ticks
+    assert e["cpu_j"] == pytest.approx(
+        (MA_CPU * e["cpu_active_s"] + MA_IDLE * e["cpu_idle_s"] + MA_UART_TX * e["uart_tx_s"]) / 1000 * V,
+        rel=1e-12)
     # Blink never switches the UART on: power-save.
     t = Tossim([], app=sim_app("Blink"), motes=1)
     t.loadCharges(charges(tmp_path, ["unit alarm 300"]))
@@ -134,3 +156,18 @@ def test_an_unbooted_mote_uses_nothing(sim_app):
     t.getNode(0).bootAtTime(0)
     t.runFor(5)
     assert t.getNode(1).energy()["total_j"] == 0
+
+
+def test_a_build_at_another_rf_power_is_charged_at_its_tx_current(tmp_path):
+    # CC1K_DEF_RFPOWER=0xFF: full power, 21.48 mA (PowerTOSSIM measured).
+    from drl import energy, simrun
+    sim_dir = simrun.build("tests/RadioCounter", energy.FULL_POWER)
+    t = Tossim([], app=sim_dir, motes=2)
+    t.radio().add(0, 1, -50)
+    t.radio().setIdeal(True)
+    for m in range(2):
+        t.getNode(m).bootAtTime(1000 * (m + 1))
+    t.runFor(5)
+    e = t.getNode(0).energy()
+    assert e["radio_tx_s"] > 0 and e["radio_tx_ma"] == 21.48
+    assert e["radio_j"] == pytest.approx(radio_joules(e, ma_tx=21.48), rel=1e-12)

@@ -56,6 +56,7 @@ def pair(case):
 @pytest.mark.parametrize("case,components", [("blink", energy.COMPONENTS),
                                              ("serialcounter", energy.COMPONENTS),
                                              ("radiocounter", energy.COMPONENTS),
+                                             ("radiocounter_pa_pow_ff", energy.COMPONENTS),
                                              ("lightgrid_il", energy.COMPONENTS),
                                              ("lightgrid_cql", ("cpu", "radio"))])
 def test_each_component_within_ten_percent_of_the_chip(case, components):
@@ -66,7 +67,8 @@ def test_each_component_within_ten_percent_of_the_chip(case, components):
         assert sim[c] == pytest.approx(real[c], rel=0.10), (case, c, sim[c], real[c])
 
 
-@pytest.mark.parametrize("case", ["blink", "serialcounter", "radiocounter", "lightgrid_il", "lightgrid_cql"])
+@pytest.mark.parametrize("case", ["blink", "serialcounter", "radiocounter", "radiocounter_pa_pow_ff",
+                                  "lightgrid_il", "lightgrid_cql"])
 def test_active_cycles_charged_per_handler_within_ten_percent(case):
     # The CPU's energy is mostly its sleep current; the active cycles are what
     # the handler table is about, so they are held to the same bound.

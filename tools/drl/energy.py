@@ -2,27 +2,42 @@
 
 mica2-net reports, per mote, the cycles spent active and in each sleep mode
 the firmware chose (MCUCR's SM bits at each `sleep`), the time the CC1000
-spent in each of its modes (and in TX by PA_POW byte), and the cycles each
-LED was lit. This module prices them with the Mica2 currents of
-shared/reference/platform.md section 2.1 (PowerTOSSIM's measured figures,
-3.0 V; the radio's crystal and bias states from Avrora, section 2.2), so
-that the packet simulator's ledger can be compared with the chip's
-(`scripts/lightgrid bench energy`)."""
+spent in each of its modes (and in TX by PA_POW byte), the cycles UART0
+spent shifting bytes out, and the cycles each LED was lit. This module
+prices them with the currents of platforms/mica2/Mica2Currents.h, the table
+the packet simulator's ledger prices with too, so that the two ledgers can
+be compared (`scripts/lightgrid bench energy`)."""
 
-from . import chip
+import os
+import re
 
-VOLTAGE = 3.0
-# mA by ATmega128 state (PowerTOSSIM measured, platform.md 2.1).
-CPU_MA = {"active": 8.0, "idle": 3.2, "adc_noise_reduction": 1.0, "power_down": 0.103,
-          "power_save": 0.110, "standby": 0.216, "extended_standby": 0.223}
-# mA by CC1000 state: RX PowerTOSSIM's, the start-up states Avrora's (2.2).
-RADIO_MA = {"power_down": 0.0002, "crystal": 0.06, "bias": 1.38, "rx": 7.03}
-# TX by PA_POW (PowerTOSSIM measured and interpolated, 2.1).
-TX_MA = {0x00: 3.72, 0x01: 5.21, 0x02: 5.3, 0x03: 5.37, 0x04: 5.75, 0x05: 6.1, 0x06: 6.47,
-         0x07: 6.67, 0x08: 6.87, 0x09: 7.05, 0x0A: 7.33, 0x0B: 7.6, 0x0C: 7.93, 0x0E: 8.15,
-         0x0F: 8.47, 0x40: 9.5, 0x50: 10.5, 0x60: 11.57, 0x70: 12.6, 0x80: 13.77, 0x90: 15.0,
-         0xC0: 17.37, 0xE0: 19.5, 0xFF: 21.48}
-LED_MA = 2.2
+from . import chip, paths
+
+CURRENTS_H = os.path.join(paths.ROOT, "platforms", "mica2", "Mica2Currents.h")
+
+
+def _read_currents(path=CURRENTS_H):
+    """({NAME: value} of its #defines, {PA_POW: mA} of its TX table)."""
+    with open(path) as f:
+        text = f.read()
+    defines = {m.group(1): float(m.group(2))
+               for m in re.finditer(r"^#define MICA2_(?:MA_)?(\w+) ([0-9.]+)$", text, re.M)}
+    table = text[text.index("MICA2_TX_MA_TABLE(X)"):]
+    tx = {int(pa, 16): float(ma) for pa, ma in re.findall(r"X\((0x[0-9A-Fa-f]{2}), ([0-9.]+)\)", table)}
+    return defines, tx
+
+
+_MA, TX_MA = _read_currents()
+VOLTAGE = _MA["VOLTAGE"]
+# mA by ATmega128 state, named as the chip report names them.
+CPU_MA = {"active": _MA["CPU_ACTIVE"], "idle": _MA["CPU_IDLE"], "adc_noise_reduction": _MA["CPU_ADC_NR"],
+          "power_down": _MA["CPU_POWER_DOWN"], "power_save": _MA["CPU_POWER_SAVE"],
+          "standby": _MA["CPU_STANDBY"], "extended_standby": _MA["CPU_EXT_STANDBY"]}
+UART_TX_MA = _MA["UART_TX"]
+# mA by CC1000 state other than TX.
+RADIO_MA = {"power_down": _MA["RADIO_POWER_DOWN"], "crystal": _MA["RADIO_CRYSTAL"], "bias": _MA["RADIO_BIAS"],
+            "rx": _MA["RADIO_RX"]}
+LED_MA = _MA["LED"]
 
 
 class EnergyError(RuntimeError):
@@ -53,6 +68,7 @@ def chip_ledger(mote):
             raise EnergyError("the chip report has no %s" % key)
         seconds[state] = cycles / chip.CPU_HZ
         cpu += _joules(ma, cycles)
+    cpu += _joules(UART_TX_MA, mote["uart_tx_cycles"])
     radio = sum(_joules(ma, mote["radio_%s_cycles" % state]) for state, ma in RADIO_MA.items())
     tx = 0
     for key, cycles in mote.items():
@@ -79,21 +95,25 @@ def _mean(ledgers):
     return {k: sum(l[k] for l in ledgers) / len(ledgers) for k in COMPONENTS + ("total", "cpu_active_cycles")}
 
 
-def _app_pair(app, motes, seconds):
-    """One test application on both targets, all motes booted at 0: the
-    per-mote mean of each ledger."""
+def _app_pair(app, motes, seconds, variables=None):
+    """One test application on both targets, built with the same make
+    variables, all motes booted at 0: the per-mote mean of each ledger."""
     import os
     from . import handlers, simrun
-    d = simrun.app_dir(app)
-    sim_dir = simrun.build(app)
-    charges = handlers.charge_file(simrun.handler_table(app), sim_dir)
+    sim_dir = simrun.build(app, variables)
+    image_dir = simrun.handler_table(app, variables)
+    charges = handlers.charge_file(image_dir, sim_dir)
     res = simrun.batch(sim_dir, motes=motes, seconds=seconds, boot_spread=0, per_mote=True, charges=charges)
     sims = [sim_ledger(fields) for fields in simrun.per_mote(res).values()]
-    chip._make(d, app + " for mica2", goal="mica2")
-    elf = os.path.join(d, "build", "mica2", "main.exe")
+    elf = os.path.join(image_dir, "main.exe")
     report = chip.run(["0-%d=%s" % (motes - 1, elf)] if motes > 1 else ["0=%s" % elf], seconds)
     chips = [chip_ledger(m) for m in report["per_mote"]]
     return _mean(sims), _mean(chips)
+
+
+# RadioCounter transmitting at full power (PA_POW 0xFF, 21.5 mA against the
+# preset's 8.5), built beside the default build.
+FULL_POWER = {"BUILDDIR": "build/pa-pow-ff", "CFLAGS": "-DCC1K_DEF_RFPOWER=0xFF"}
 
 
 def _lightgrid_pair(learner, iterations):
@@ -112,6 +132,7 @@ def _lightgrid_pair(learner, iterations):
 CASES = (("blink", lambda: _app_pair("Blink", 1, 10.0)),
          ("serialcounter", lambda: _app_pair("tests/SerialCounter", 1, 10.0)),
          ("radiocounter", lambda: _app_pair("tests/RadioCounter", 2, 10.0)),
+         ("radiocounter_pa_pow_ff", lambda: _app_pair("tests/RadioCounter", 2, 10.0, FULL_POWER)),
          ("lightgrid_il", lambda: _lightgrid_pair("il", 100)),
          ("lightgrid_cql", lambda: _lightgrid_pair("cql", 100)))
 

@@ -373,12 +373,14 @@ int main(int argc, char **argv)
       printf("mote %d: tx %llu rx %llu collided %llu lost %llu missed %llu tx_bytes %llu "
              "energy_j %.6f cpu_j %.6f radio_j %.6f led_j %.6f "
              "cpu_active_s %.6f cpu_sleep_s %.6f radio_tx_s %.6f radio_rx_s %.6f radio_off_s %.6f "
+             "radio_crystal_s %.6f radio_bias_s %.6f radio_tx_ma %.2f uart_tx_s %.6f "
              "cpu_cycles %.0f uncharged_runs %llu\n", m,
              (unsigned long long)s.tx_packets, (unsigned long long)s.rx_packets,
              (unsigned long long)s.rx_collided, (unsigned long long)s.rx_lost,
              (unsigned long long)s.rx_missed, (unsigned long long)s.tx_bytes, e.total_j, e.cpu_j,
              e.radio_j, e.led_j, e.cpu_active_s, e.cpu_sleep_s, e.radio_tx_s, e.radio_rx_s,
-             e.radio_off_s, e.cpu_cycles, (unsigned long long)e.uncharged_runs);
+             e.radio_off_s, e.radio_crystal_s, e.radio_bias_s, e.radio_tx_ma, e.uart_tx_s,
+             e.cpu_cycles, (unsigned long long)e.uncharged_runs);
     if (o.serial_dir) {
       char path[4096];
       size_t len;

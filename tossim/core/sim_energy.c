@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "sim_energy.h"
+#include "sim_serial.h"
 
 typedef struct {
   uint8_t powered;
@@ -17,7 +18,9 @@ typedef struct {
   sim_time_t radio_since;
   sim_time_t leds_since;
   sim_time_t powered_ticks;
-  sim_time_t radio_ticks[3];
+  sim_time_t radio_ticks[SIM_RADIO_STATES];   /* while powered */
+  double tx_ma;                    /* at the PA_POW set last; NaN: never set */
+  double tx_ma_ticks;              /* TX time weighted by its current */
   sim_time_t led_ticks[3];
   uint64_t units[SIM_UNITS];
   uint64_t tasks[SIM_TASK_IDS];
@@ -57,6 +60,8 @@ int sim_energy_init(int motes)
     sim_set_error("out of memory for the energy ledger");
     return -1;
   }
+  for (int i = 0; i < motes; i++)
+    ledgers[i].tx_ma = NAN;
   return 0;
 }
 
@@ -135,7 +140,11 @@ int sim_energy_load_charges(const char *path)
 
 static void close_radio(ledger_t *l, sim_time_t t)
 {
-  l->radio_ticks[l->radio] += t - l->radio_since;
+  if (l->powered) {
+    l->radio_ticks[l->radio] += t - l->radio_since;
+    if (l->radio == SIM_RADIO_TX)
+      l->tx_ma_ticks += (double)(t - l->radio_since) * l->tx_ma;
+  }
   l->radio_since = t;
 }
 
@@ -217,6 +226,28 @@ void sim_energy_radio(int mote, sim_radio_state_t state)
   l->radio = (uint8_t)state;
 }
 
+#define TX_ENTRY(pa, ma) { pa, ma },
+static const struct { uint8_t pa_pow; double ma; } tx_table[] = { MICA2_TX_MA_TABLE(TX_ENTRY) };
+#undef TX_ENTRY
+
+double sim_energy_tx_ma(uint8_t pa_pow)
+{
+  size_t n = sizeof tx_table / sizeof tx_table[0], i = 0;
+  while (i + 1 < n && tx_table[i + 1].pa_pow <= pa_pow)
+    i++;
+  if (tx_table[i].pa_pow == pa_pow || i + 1 == n)
+    return tx_table[i].ma;
+  double share = (double)(pa_pow - tx_table[i].pa_pow) / (tx_table[i + 1].pa_pow - tx_table[i].pa_pow);
+  return tx_table[i].ma + share * (tx_table[i + 1].ma - tx_table[i].ma);
+}
+
+void sim_energy_tx_power(int mote, uint8_t pa_pow)
+{
+  ledger_t *l = &ledgers[mote];
+  close_radio(l, sim_time());
+  l->tx_ma = sim_energy_tx_ma(pa_pow);
+}
+
 void sim_energy_leds(int mote, uint8_t on_mask)
 {
   ledger_t *l = &ledgers[mote];
@@ -235,13 +266,15 @@ void sim_energy_wake_source(int mote, uint8_t source, int on)
 }
 
 static const double mode_ma[MICA2_MODES] = {
-  [MICA2_MODE_IDLE] = SIM_MA_CPU_IDLE,
-  [MICA2_MODE_ADC_NR] = 1.0,
-  [MICA2_MODE_POWER_DOWN] = 0.103,
-  [MICA2_MODE_POWER_SAVE] = SIM_MA_CPU_POWER_SAVE,
-  [MICA2_MODE_STANDBY] = 0.216,
-  [MICA2_MODE_EXT_STANDBY] = 0.223,
+  [MICA2_MODE_IDLE] = MICA2_MA_CPU_IDLE,
+  [MICA2_MODE_ADC_NR] = MICA2_MA_CPU_ADC_NR,
+  [MICA2_MODE_POWER_DOWN] = MICA2_MA_CPU_POWER_DOWN,
+  [MICA2_MODE_POWER_SAVE] = MICA2_MA_CPU_POWER_SAVE,
+  [MICA2_MODE_STANDBY] = MICA2_MA_CPU_STANDBY,
+  [MICA2_MODE_EXT_STANDBY] = MICA2_MA_CPU_EXT_STANDBY,
 };
+
+size_t sim_energy_report_size(void) { return sizeof(sim_energy_report_t); }
 
 void sim_energy_report(int mote, sim_energy_report_t *r)
 {
@@ -262,6 +295,10 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
   r->radio_off_s = (double)l->radio_ticks[SIM_RADIO_OFF] * tick;
   r->radio_rx_s = (double)l->radio_ticks[SIM_RADIO_RX] * tick;
   r->radio_tx_s = (double)l->radio_ticks[SIM_RADIO_TX] * tick;
+  r->radio_crystal_s = (double)l->radio_ticks[SIM_RADIO_CRYSTAL] * tick;
+  r->radio_bias_s = (double)l->radio_ticks[SIM_RADIO_BIAS] * tick;
+  r->radio_tx_ma = l->tx_ma;
+  r->uart_tx_s = (double)l->units[SIM_UNIT_UART_TX_BYTE] * (double)sim_serial_byte_ticks() * tick;
   for (int i = 0; i < 3; i++)
     r->led_s[i] = (double)l->led_ticks[i] * tick;
   if (charges_loaded || powered == 0) {    /* a mote never powered ran nothing */
@@ -283,9 +320,12 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
     sleep_j += r->cpu_mode_s[i] * mode_ma[i];
   }
 
-  const double v = SIM_VOLTAGE / 1000.0;   /* mA x V x s -> J */
-  r->cpu_j = (r->cpu_active_s * SIM_MA_CPU_ACTIVE + sleep_j) * v;
-  r->radio_j = (r->radio_rx_s * SIM_MA_RADIO_RX + r->radio_tx_s * SIM_MA_RADIO_TX) * v;
-  r->led_j = (r->led_s[0] + r->led_s[1] + r->led_s[2]) * SIM_MA_LED * v;
+  const double v = MICA2_VOLTAGE / 1000.0;   /* mA x V x s -> J */
+  r->cpu_j = (r->cpu_active_s * MICA2_MA_CPU_ACTIVE + sleep_j + r->uart_tx_s * MICA2_MA_UART_TX) * v;
+  /* No transmission, no TX current needed: a mote that never set one. */
+  double tx_j = l->radio_ticks[SIM_RADIO_TX] ? l->tx_ma_ticks * tick : 0;
+  r->radio_j = (r->radio_off_s * MICA2_MA_RADIO_POWER_DOWN + r->radio_crystal_s * MICA2_MA_RADIO_CRYSTAL +
+                r->radio_bias_s * MICA2_MA_RADIO_BIAS + r->radio_rx_s * MICA2_MA_RADIO_RX + tx_j) * v;
+  r->led_j = (r->led_s[0] + r->led_s[1] + r->led_s[2]) * MICA2_MA_LED * v;
   r->total_j = r->cpu_j + r->radio_j + r->led_j;
 }

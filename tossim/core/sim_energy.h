@@ -19,12 +19,24 @@
  * would choose (Mica2SleepRule.h) from what is on: IDLE while its UART is
  * on or its radio listens or sends, otherwise POWER_SAVE (Timer0 keeps
  * running); active time is taken from the modes in proportion to their
- * time. */
+ * time.
+ * The radio is priced by the CC1000's state: powered down, crystal only and
+ * crystal with bias (the steps of a start), listening, and transmitting at
+ * the PA_POW the firmware configured (sim_energy_tx_power). The UART adds
+ * its shifting current while a byte goes out. Currents: Mica2Currents.h. */
 
 #include "sim_core.h"
 #include "../../platforms/mica2/Mica2SleepRule.h"
+#include "../../platforms/mica2/Mica2Currents.h"
 
-typedef enum { SIM_RADIO_OFF = 0, SIM_RADIO_RX = 1, SIM_RADIO_TX = 2 } sim_radio_state_t;
+typedef enum {
+  SIM_RADIO_OFF = 0,        /* powered down */
+  SIM_RADIO_RX = 1,
+  SIM_RADIO_TX = 2,
+  SIM_RADIO_CRYSTAL = 3,    /* crystal oscillator only */
+  SIM_RADIO_BIAS = 4,       /* crystal and bias */
+  SIM_RADIO_STATES
+} sim_radio_state_t;
 
 typedef struct {
   double cpu_active_s;
@@ -37,6 +49,10 @@ typedef struct {
   double cpu_mode_s[MICA2_MODES]; /* asleep, by MCUCR mode number (Mica2SleepRule.h) */
   double cpu_cycles;            /* active cycles charged */
   uint64_t uncharged_runs;      /* task runs the table has no cost for */
+  double radio_crystal_s;
+  double radio_bias_s;
+  double uart_tx_s;             /* shifting bytes out (inside cpu_j) */
+  double radio_tx_ma;           /* TX current at the last PA_POW set; NaN: none */
 } sim_energy_report_t;
 
 /* What the charge table prices, besides tasks: event kinds (SIM_EV_*) are
@@ -50,14 +66,7 @@ enum {
   SIM_TASK_IDS = 256,
 };
 
-#define SIM_VOLTAGE 3.0
 #define SIM_CPU_HZ 7372800.0
-#define SIM_MA_CPU_ACTIVE 8.0
-#define SIM_MA_CPU_IDLE 3.2
-#define SIM_MA_CPU_POWER_SAVE 0.110
-#define SIM_MA_RADIO_RX 7.03
-#define SIM_MA_RADIO_TX 8.47   /* PA_POW 0x0F, the 433 MHz preset's power */
-#define SIM_MA_LED 2.2
 
 int sim_energy_init(int motes);
 void sim_energy_power(int mote, int on);
@@ -66,6 +75,10 @@ void sim_energy_event(int mote, uint8_t kind);
 void sim_energy_task(int mote, uint8_t id);
 void sim_energy_uart_sent(int mote, uint16_t bytes);
 void sim_energy_radio(int mote, sim_radio_state_t state);
+/* The PA_POW byte the mote's CC1000 transmits at from now on. */
+void sim_energy_tx_power(int mote, uint8_t pa_pow);
+/* The TX current of a PA_POW byte (Mica2Currents.h). */
+double sim_energy_tx_ma(uint8_t pa_pow);
 void sim_energy_leds(int mote, uint8_t on_mask);
 /* A wake-up source (MICA2_ON_UART, MICA2_ON_SPI) switched on or off. */
 void sim_energy_wake_source(int mote, uint8_t source, int on);
@@ -74,5 +87,7 @@ void sim_energy_wake_source(int mote, uint8_t source, int on);
  * naming the file and line. */
 int sim_energy_load_charges(const char *path);
 void sim_energy_report(int mote, sim_energy_report_t *out);
+/* sizeof(sim_energy_report_t), for bindings that copy its layout. */
+size_t sim_energy_report_size(void);
 
 #endif

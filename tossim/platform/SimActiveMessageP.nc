@@ -1,9 +1,14 @@
 #include "AMHeader.h"
 #include "sim_radio.h"
+#include "sim_energy.h"
+#include "../../platforms/mica2/chips/cc1000/CC1000Const.h"
 
 /* The AM layer over the simulator's packet radio. Receive gets frames for
  * this mote or for broadcast, Snoop the rest; like the CC1000 stack, the group
- * is stamped on send and not filtered on receive. */
+ * is stamped on send and not filtered on receive. Its energy is the CC1000's:
+ * a start passes through the chip's crystal and bias steps (CC1000Const.h's
+ * settling times) before it listens, and it transmits at the PA_POW the
+ * Mica2 build would (CC1K_DEF_RFPOWER or the preset's). */
 module SimActiveMessageP @safe() {
   provides {
     interface Init;
@@ -20,7 +25,7 @@ implementation {
   /* AMHeaderP reads this link layer's header as an am_header_t. */
   enum { HEADER_IS_AM_HEADER = 1 / (sizeof(tossim_header_t) == sizeof(am_header_t)) };
 
-  enum { S_OFF, S_STARTING, S_ON, S_STOPPING };
+  enum { S_OFF, S_CRYSTAL, S_BIAS, S_ON, S_STOPPING };
 
   uint8_t state;
   message_t rxBuffer;
@@ -71,8 +76,14 @@ implementation {
 
   task void cancelDone() { sendDone(ECANCEL); }
 
+  sim_time_t microseconds(uint32_t us) { return (sim_time_t)us * (SIM_TICKS_PER_SEC / 1000000); }
+
   void controlDone(sim_event_t* e) {
-    if (state == S_STARTING) {
+    if (state == S_CRYSTAL) {
+      state = S_BIAS;
+      sim_energy_radio(TOS_NODE_ID, SIM_RADIO_BIAS);
+      sim_queue_insert(&controlEvent, sim_time() + microseconds(CC1K_BIAS_SETTLE_US));
+    } else if (state == S_BIAS) {
       state = S_ON;
       sim_radio_listen(1);
       signal SplitControl.startDone(SUCCESS);
@@ -89,6 +100,7 @@ implementation {
     state = S_OFF;
     sim_event_init(&controlEvent, SIM_EV_RADIO_CONTROL, controlDone);
     sim_radio_register(radioReceived, radioSendDone);
+    sim_energy_tx_power(TOS_NODE_ID, cc1k_default_power());
     return SUCCESS;
   }
 
@@ -97,8 +109,9 @@ implementation {
       return EALREADY;
     if (state != S_OFF)
       return EBUSY;
-    state = S_STARTING;
-    sim_queue_insert(&controlEvent, sim_time() + SIM_RADIO_STARTUP_TICKS);
+    state = S_CRYSTAL;
+    sim_energy_radio(TOS_NODE_ID, SIM_RADIO_CRYSTAL);
+    sim_queue_insert(&controlEvent, sim_time() + microseconds(CC1K_CORE_SETTLE_US));
     return SUCCESS;
   }
 

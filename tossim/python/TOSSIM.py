@@ -39,7 +39,8 @@ class _EnergyReport(ctypes.Structure):
         ("cpu_%s_s" % mode, ctypes.c_double) for mode in (
             "idle", "adc_noise_reduction", "power_down", "power_save", "reserved4", "reserved5",
             "standby", "extended_standby")] + [
-        ("cpu_cycles", ctypes.c_double), ("uncharged_runs", ctypes.c_uint64)]
+        ("cpu_cycles", ctypes.c_double), ("uncharged_runs", ctypes.c_uint64)] + [
+        (name, ctypes.c_double) for name in ("radio_crystal_s", "radio_bias_s", "uart_tx_s", "radio_tx_ma")]
 
 
 class _RadioStats(ctypes.Structure):
@@ -113,6 +114,7 @@ def _bind(lib):
         "sim_radio_airtime": (ctypes.c_int64, [ctypes.c_uint8, ctypes.c_int]),
         "sim_energy_report": (None, [ctypes.c_int, ctypes.POINTER(_EnergyReport)]),
         "sim_energy_load_charges": (ctypes.c_int, [ctypes.c_char_p]),
+        "sim_energy_report_size": (ctypes.c_size_t, []),
         "sim_serial_output": (ctypes.POINTER(ctypes.c_uint8), [ctypes.c_int, ctypes.POINTER(ctypes.c_size_t)]),
         "sim_serial_clear": (None, [ctypes.c_int]),
         "sim_serial_inject": (ctypes.c_int, [ctypes.c_int, ctypes.c_char_p, ctypes.c_size_t, ctypes.c_int64]),
@@ -126,6 +128,9 @@ def _bind(lib):
         fn = getattr(lib, name)
         fn.restype = restype
         fn.argtypes = argtypes
+    if lib.sim_energy_report_size() != ctypes.sizeof(_EnergyReport):
+        raise SimError("%s: its energy report is %d bytes, this TOSSIM.py expects %d: rebuild the app"
+                       % (lib._name, lib.sim_energy_report_size(), ctypes.sizeof(_EnergyReport)))
 
 
 _libc = ctypes.CDLL(None)

@@ -1,11 +1,19 @@
 #ifndef CC1000CONST_H
 #define CC1000CONST_H
 
-#include <avr/pgmspace.h>
-
 /* The Chipcon CC1000 as the Mica2 uses it: register addresses and bits
  * (datasheet SWRS048), the frequency presets, and the timing and framing
- * constants of this radio stack. */
+ * constants of this radio stack. The simulator prices its radio from the
+ * same presets (TX current by PA_POW), so on the host the table is an
+ * ordinary const array. */
+
+#include <stdint.h>
+#ifdef __AVR__
+#include <avr/pgmspace.h>
+#define CC1K_PRESET_STORAGE PROGMEM
+#else
+#define CC1K_PRESET_STORAGE
+#endif
 
 enum {
   CC1K_MAIN = 0x00,
@@ -96,7 +104,7 @@ typedef struct cc1k_preset {
  * MATCH, and the CURRENT values for receive and transmit. Each preset's
  * receive channel is f_ref * (FREQ_A + 8192) / 16384 - 150 kHz, and its two
  * transmit tones sit 32 kHz either side of it. */
-static const cc1k_preset_t CC1K_PRESET_TABLE[CC1K_PRESETS] PROGMEM = {
+static const cc1k_preset_t CC1K_PRESET_TABLE[CC1K_PRESETS] CC1K_PRESET_STORAGE = {
   /* 433.002 MHz */
   { { 0x58, 0x00, 0x00, 0x57, 0xf6, 0x85, 0x03, 0x55, 0x44, 0x02, 0x0f, 0x60 }, 0x70, 0x44, 0x81 },
   /* 914.999 MHz (labelled 915.998 since TinyOS 1) */
@@ -108,6 +116,19 @@ static const cc1k_preset_t CC1K_PRESET_TABLE[CC1K_PRESETS] PROGMEM = {
   /* 315.179 MHz */
   { { 0x45, 0x60, 0x00, 0x45, 0x55, 0xbb, 0x03, 0x9c, 0x80, 0x02, 0x0f, 0x68 }, 0x70, 0x80, 0x81 },
 };
+
+/* The PA_POW a build transmits at until CC1000Control.setRFPower changes it:
+ * CC1K_DEF_RFPOWER when the build gives one, else the default preset's. */
+static inline uint8_t cc1k_default_power(void)
+{
+#if defined(CC1K_DEF_RFPOWER)
+  return CC1K_DEF_RFPOWER;
+#elif defined(__AVR__)
+  return pgm_read_byte(&CC1K_PRESET_TABLE[CC1K_DEFAULT_FREQ].regs[CC1K_PA_POW - CC1K_FREQ_2A]);
+#else
+  return CC1K_PRESET_TABLE[CC1K_DEFAULT_FREQ].regs[CC1K_PA_POW - CC1K_FREQ_2A];
+#endif
+}
 
 /* Byte-level framing and timing of this stack, in radio bytes (416.7 us)
  * unless stated. */

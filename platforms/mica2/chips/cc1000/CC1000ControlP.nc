@@ -78,9 +78,7 @@ implementation {
 #else
     call CC1000Control.tunePreset(CC1K_DEFAULT_FREQ);
 #endif
-#ifdef CC1K_DEF_RFPOWER
-    power = CC1K_DEF_RFPOWER;
-#endif
+    power = cc1k_default_power();   /* a manual frequency keeps it too */
     call CC1000Control.off();
   }
 
