@@ -1,7 +1,8 @@
 """The static stack bound (tools/drl/stack.py): exact on a hand-written
 image whose frames and call chain are known, unknown (and said why) for
-recursion and indirect calls, and never below what mica2-net measures on
-the Mica2 images."""
+recursion and indirect calls, never below what mica2-net measures on the
+Mica2 images, and the build's refusal of an image whose static RAM and
+stack bound exceed the ATmega128's 4096 bytes."""
 
 import os
 import re
@@ -12,6 +13,8 @@ import pytest
 
 from conftest import ROOT
 from drl import stack
+
+BLINK = os.path.join(ROOT, "apps", "Blink")
 
 # main: 2 pushes + a 10-byte frame (sbiw) = 12, rcall .+0 = 14, then calls
 # small (2 pushes, a call of leaf, then a tail jump to tailee: 8 pushes) and
@@ -279,6 +282,36 @@ def test_the_check_fails_over_the_ram_and_names_the_path(hand_made):
     assert stack_cli("--check", "Hand", "--ram", "339", hand_made).returncode == 0
     done = stack_cli(hand_made)
     assert done.returncode == 0 and "stack: 339 bytes at most" in done.stdout
+
+
+BALLAST = "unsigned char stack_test_ballast[STACK_TEST_BALLAST] __attribute__((used));\n"
+
+
+def test_an_image_whose_ram_and_stack_exceed_4096_bytes_fails_to_build(tmp_path):
+    """Blink with a static array (an extra C file sized by CFLAGS): one byte
+    under the limit builds, one byte over fails with the check's line."""
+    src = tmp_path / "ballast.c"
+    src.write_text(BALLAST)
+
+    def build(n):
+        return subprocess.run(["make", "-s", "mica2", "BUILDDIR=%s" % (tmp_path / ("b%d" % n)),
+                               "MICA2_C_SOURCES=%s" % src, "CFLAGS=-DSTACK_TEST_BALLAST=%d" % n],
+                              cwd=BLINK, capture_output=True, text=True)
+    small = build(1)
+    assert small.returncode == 0, small.stderr
+    ram = int(re.search(r"^\s*(\d+) bytes in RAM$", small.stdout, re.M).group(1))
+    bound = int(re.search(r"^\s*(\d+) bytes of stack at most \(static bound\)$", small.stdout, re.M).group(1))
+    assert 0 < bound < 1000
+    fits = 4096 - bound - (ram - 1)                      # static RAM + bound = 4096 exactly
+    assert build(fits).returncode == 0
+    over = build(fits + 1)
+    assert over.returncode != 0
+    assert re.search(r"^mica2: BlinkAppC \(.*/b%d/mica2/main\.exe\): static RAM %d bytes \+ stack bound %d "
+                     r"bytes = 4097 > 4096 bytes of RAM \(deepest: main > .*\)$" % (fits + 1, 4097 - bound, bound),
+                     over.stderr, re.M), over.stderr
+    exe = tmp_path / ("b%d" % (fits + 1)) / "mica2" / "main.exe"
+    assert not exe.exists() and os.path.exists(str(exe) + ".too-big")
+    assert not (exe.parent / "main.srec").exists()
 
 
 def test_the_measured_stack_never_exceeds_the_static_bound():
