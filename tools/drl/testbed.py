@@ -189,6 +189,9 @@ def measure(learner, setting, iterations=120, seed=1, skip=4):
     return {
         "rom_bytes": rom, "ram_bytes": ram, "room_rom_bytes": room_rom, "room_ram_bytes": room_ram,
         "stack_max_bytes": max(m["stack_max_bytes"] for m in motes),
+        "stack_static_bytes": _stack_bound(mote_image),
+        "room_stack_max_bytes": max(m["stack_max_bytes"] for m in run["chip"]["per_mote"] if m["id"] == 0),
+        "room_stack_static_bytes": _stack_bound(room_image),
         "learner_cycles_median": float(np.median(col("learner"))),
         "learner_cycles_max": int(col("learner").max()),
         "radio_cycles_median": float(np.median(col("radio"))),
@@ -203,6 +206,13 @@ def measure(learner, setting, iterations=120, seed=1, skip=4):
         "lost": sum(f["lost"] for f in finals),
         "missing": sum(t["missing"] for t in run["room"]["motes"].values()),
     }
+
+
+def _stack_bound(image):
+    """The image's static stack bound (tools/drl/stack.py), -1 when unknown."""
+    from . import stack
+    bound = stack.analyse(image)["stack_bytes"]
+    return -1 if bound is None else bound
 
 
 LEARNERS = ("il", "gr", "dr", "dvf", "optdrl", "fmq", "fmqb", "cql", "wolf")
@@ -220,3 +230,5 @@ def bench(learners=LEARNERS, settings=(2, 4), iterations=120, out=print):
     out("figures: six Mica2 chips on mica2-net (room node + 5 motes), %d iterations of each setting, "
         "deterministic room; cycles per iteration by source (lib/drl = learner, chips/cc1000 and "
         "AM layers = radio), medians and maxima over every mote's iterations after the first 4" % iterations)
+    from . import stack
+    stack.bench(out=out)
