@@ -129,8 +129,8 @@ $(LIGHTGRID_GEN):
 # Replaced only when its text changes, so an unchanged setting rebuilds nothing.
 $(GEN_DIR)/LightGridSetting.h: $(SETTING_FILE) $(LIGHTGRID_GEN)
 	@mkdir -p $(GEN_DIR)
-	@$(LIGHTGRID_GEN) $(SETTING_FILE) -o $@.tmp
-	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
+	@tmp=$@.$$$$.tmp; $(LIGHTGRID_GEN) $(SETTING_FILE) -o $$tmp && \
+	  { cmp -s $$tmp $@ && rm $$tmp || mv $$tmp $@; }
 
 .PHONY: $(VE_GEN)
 $(VE_GEN):
@@ -139,5 +139,5 @@ $(VE_GEN):
 # The variable-elimination plan of the setting's coordination graph (for CQL).
 $(GEN_DIR)/VePlan.h: $(GEN_DIR)/LightGridSetting.h $(VE_GEN)
 	@masks=$$(sed -n 's/^#define LG_SETTING_NEIGHBOURS {\(.*\)}/\1/p' $< | tr -d ,); \
-	  $(VE_GEN) DRL_VE $$masks -o $@.tmp
-	@cmp -s $@.tmp $@ && rm $@.tmp || mv $@.tmp $@
+	  tmp=$@.$$$$.tmp; $(VE_GEN) DRL_VE $$masks -o $$tmp && \
+	  { cmp -s $$tmp $@ && rm $$tmp || mv $$tmp $@; }

@@ -44,8 +44,9 @@ class ChipError(RuntimeError):
 
 def _make(directory, what, goal=None):
     try:
-        done = subprocess.run(["make", "-s", "-C", directory] + ([goal] if goal else []),
-                              capture_output=True, text=True)
+        with paths.build_lock():
+            done = subprocess.run(["make", "-s", "-C", directory] + ([goal] if goal else []),
+                                  capture_output=True, text=True)
     except FileNotFoundError:
         raise ChipError("cannot run make: not installed?")
     if done.returncode != 0:
@@ -527,10 +528,7 @@ def profile_map(elf, classes, path):
             cls[a // 2] = cls[a // 2 + 1] = cls[target]
     header = ("%s\nwords %d\ntext_crc32 %08x\nstart %d\nclasses %s\ndata\n"
               % (PROFILE_MAGIC, words, zlib.crc32(text) & 0xFFFFFFFF, len(names), " ".join(names)))
-    tmp = path + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(header.encode("ascii") + bytes(cls))
-    os.replace(tmp, path)
+    paths.write_atomic(path, header.encode("ascii") + bytes(cls))
     counts = [0] * (len(names) + 1)
     for c in cls:
         counts[c] += 1

@@ -275,11 +275,7 @@ def snapshot(t, value):
 
 def write_result(result, path):
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(result, f, indent=1, sort_keys=True)
-        f.write("\n")
-    os.replace(tmp, path)
+    paths.write_atomic(path, json.dumps(result, indent=1, sort_keys=True) + "\n")
 
 
 def read_result(path, p):

@@ -167,15 +167,9 @@ def write(table, path):
     for key in sorted(table["handlers"]):
         runs, cycles = table["handlers"][key]
         lines.append("%s\t%d\t%d\t%.1f" % (key, runs, cycles, cycles / runs if runs else 0.0))
-    _write_whole(path, "\n".join(lines) + "\n")
+    paths.write_atomic(path, "\n".join(lines) + "\n")
 
 
-def _write_whole(path, text):
-    """path holds text, or its old content if the write fails part-way."""
-    tmp = path + ".tmp.%d" % os.getpid()
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def read(path):
@@ -374,7 +368,7 @@ def charge_file(image_dir, sim_dir):
     text, _ = charges(table, os.path.join(sim_dir, "app.c"))
     path = os.path.join(sim_dir, "charges-%s.tsv" % table["image"][:12])
     if not os.path.isfile(path) or _read_text(path) != text:
-        _write_whole(path, text)
+        paths.write_atomic(path, text)
     return path
 
 

@@ -43,13 +43,14 @@ def load(header, struct, include_dirs=()):
                "-include", os.path.join(paths.ROOT, "tossim", "core", "nesc_host_fix.h"),
                "-I" + os.path.join(paths.ROOT, "tos", "types")]
         cmd += ["-I" + d for d in include_dirs]
-        cmd += [header, struct, "-o", out + ".tmp"]
+        tmp = "%s.%d.tmp" % (out, os.getpid())     # another process may be generating it too
+        cmd += [header, struct, "-o", tmp]
         env = dict(os.environ, NESC_MACHINE=HOST_MACHINE)
         done = subprocess.run(cmd, env=env, capture_output=True, text=True)
-        if done.returncode != 0 or not os.path.exists(out + ".tmp"):
+        if done.returncode != 0 or not os.path.exists(tmp):
             raise MessageError("nescc-mig could not read nx_struct %s from %s: %s"
                                % (struct, header, done.stderr.strip() or "no output"))
-        os.replace(out + ".tmp", out)
+        os.replace(tmp, out)
     tools = os.path.dirname(os.path.dirname(__file__))
     import sys
     if tools not in sys.path:

@@ -66,7 +66,8 @@ class _CEnv(ctypes.Structure):
 
 def build():
     """`make -s -C lib/lightgrid` (nothing to do when it is up to date)."""
-    done = subprocess.run(["make", "-s", "-C", LIB_DIR], capture_output=True, text=True)
+    with paths.build_lock():
+        done = subprocess.run(["make", "-s", "-C", LIB_DIR], capture_output=True, text=True)
     if done.returncode != 0:
         raise RuntimeError("building %s failed:\n%s" % (LIB_DIR, (done.stderr or done.stdout).strip()))
 

@@ -25,7 +25,8 @@ def build(app, variables=None):
     builds with those variables)."""
     d = app_dir(app)
     words = ["%s=%s" % kv for kv in sorted((variables or {}).items())]
-    done = subprocess.run(["make", "-s", "sim"] + words, cwd=d, capture_output=True, text=True)
+    with paths.build_lock():
+        done = subprocess.run(["make", "-s", "sim"] + words, cwd=d, capture_output=True, text=True)
     if done.returncode != 0:
         raise RunError("make sim %s in %s failed:\n%s" % (" ".join(words), d, done.stderr.strip()))
     where = subprocess.run(["make", "-s", "builddir"] + words, cwd=d, capture_output=True, text=True)
@@ -40,7 +41,8 @@ def handler_table(app, variables=None):
     its sources changed); returns the image's directory."""
     d = app_dir(app)
     words = ["%s=%s" % kv for kv in sorted((variables or {}).items())]
-    done = subprocess.run(["make", "-s", "mica2", "handlers"] + words, cwd=d, capture_output=True, text=True)
+    with paths.build_lock():
+        done = subprocess.run(["make", "-s", "mica2", "handlers"] + words, cwd=d, capture_output=True, text=True)
     if done.returncode != 0:
         lines = (done.stderr.strip() or done.stdout.strip() or "no output").splitlines()
         raise RunError("make mica2 handlers %s in %s failed: %s" % (" ".join(words), d, lines[-1]))

@@ -83,7 +83,8 @@ def variables(learner, setting, iterations, seed=1, environment="deterministic",
 
 
 def _make_mica2(app_dir, words):
-    done = subprocess.run(["make", "-s", "mica2"] + words, cwd=app_dir, capture_output=True, text=True)
+    with paths.build_lock():
+        done = subprocess.run(["make", "-s", "mica2"] + words, cwd=app_dir, capture_output=True, text=True)
     if done.returncode != 0:
         raise TestbedError("make mica2 %s in %s failed:\n%s" % (" ".join(words), app_dir, done.stderr.strip()))
     for line in done.stdout.splitlines():
