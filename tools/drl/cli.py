@@ -1,8 +1,10 @@
 """lightgrid: the project's command line (see `lightgrid --help`)."""
 
 import argparse
+import io
 import json
 import os
+import signal
 import sys
 import tempfile
 
@@ -131,7 +133,21 @@ def check_choices(values, known, what):
             fail("no %s '%s' (known: %s)" % (what, v, ", ".join(known)))
 
 
+def output_dir(path, flag):
+    """A directory results can be written into, made if need be: checked
+    before any run, so a bad path costs nothing."""
+    if os.path.exists(path) and not os.path.isdir(path):
+        fail("%s %s is a file, not a directory" % (flag, path))
+    try:
+        os.makedirs(path, exist_ok=True)
+        probe = tempfile.NamedTemporaryFile(dir=path, prefix=".write-check-")
+        probe.close()
+    except OSError as e:
+        fail("%s %s: cannot write there: %s" % (flag, path, e.strerror or e))
+
+
 def cmd_run(args):
+    output_dir(args.out, "--out")
     check_choices(args.algorithm, experiment.algorithms(), "algorithm")
     check_choices(args.environment, experiment.ENVIRONMENTS, "environment")
     optimal = {}
@@ -151,8 +167,16 @@ def cmd_run(args):
                                                      args.channel, args.loss, energy=not args.no_energy)
                                     for k in range(args.runs)])
     runs = [p for g in groups for p in g]
-    results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
-                             progress=sys.stderr.isatty() and not args.quiet)
+    try:
+        results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
+                                 progress=sys.stderr.isatty() and not args.quiet)
+    except runner.Interrupted as e:
+        print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "
+              "the same command resumes from there" % (e.done, e.total, args.out), file=sys.stderr)
+        sys.exit(130)
+    except OSError as e:      # a full disk, say: the result files written are whole
+        fail("cannot write results into %s: %s; the same command resumes from the runs already written"
+             % (args.out, e.strerror or e))
     summaries = []
     for g in groups:
         summary = experiment.summarize([results[experiment.run_name(p)] for p in g], optimal[g[0]["setting"]])
@@ -302,10 +326,16 @@ def cmd_dump(args):
     except OSError as e:
         fail("%s: %s" % (args.file, e.strerror))
     records, stats = dump.decode_stream(data, cls)
-    out = open(args.output, "w") if args.output else sys.stdout
-    dump.write_records(records, args.format, out)
-    if args.output:
-        out.close()
+    try:
+        if args.output:
+            # Written aside and moved in: an earlier output survives a failed write.
+            text = io.StringIO()
+            dump.write_records(records, args.format, text)
+            paths.write_atomic(args.output, text.getvalue())
+        else:
+            dump.write_records(records, args.format, sys.stdout)
+    except OSError as e:
+        fail("cannot write %s: %s" % (args.output or "the records", e.strerror or e), code=1)
     bad = dump.corrupt_count(stats)
     if bad:
         fail("%s: %d corrupt frame(s) dropped (%d bad CRC, %d bad escape, %d too short, "
@@ -461,8 +491,14 @@ def handlers_main(rest):
 
 
 def main(argv=None):
+    # Output into a closed pipe (`lightgrid dump F | head`) ends the command
+    # quietly, as it ends any Unix filter.
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = parser().parse_args(argv)
     try:
         args.func(args)
+    except KeyboardInterrupt:
+        print("\nlightgrid: interrupted", file=sys.stderr)
+        sys.exit(130)
     except (simrun.RunError, dump.DumpError, experiment.ExperimentError, runner.RunnerError) as e:
         fail(str(e))

@@ -15,6 +15,14 @@ class RunnerError(RuntimeError):
     pass
 
 
+class Interrupted(Exception):
+    """Ctrl-C during a sweep: `done` of `total` runs have their result files."""
+
+    def __init__(self, done, total):
+        super().__init__("%d of %d runs done" % (done, total))
+        self.done, self.total = done, total
+
+
 class Progress:
     """One line on a terminal, rewritten as runs finish."""
 
@@ -74,6 +82,13 @@ def run_all(runs, out_dir, jobs=1, force=False, progress=False):
                 name, r = f.result()
                 results[name] = r
                 bar.update(name)
+        except KeyboardInterrupt:
+            for f in futures:
+                f.cancel()
+            # The runs already going end with the simulators Ctrl-C stopped too.
+            concurrent.futures.wait(futures)
+            raise Interrupted(sum(1 for f in futures if f.done() and not f.cancelled() and f.exception() is None)
+                              + len(runs) - len(todo), len(runs))
         except BaseException:
             for f in futures:
                 f.cancel()
