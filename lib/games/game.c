@@ -111,6 +111,12 @@ int game_load(const char *path, game_t *out, char *err, size_t errlen)
   while (fgets(line, sizeof line, f)) {
     char *hash = strchr(line, '#'), *eq, *key, *value;
     lineno++;
+    /* A longer line is refused, not split: its tail would read as a line of its own. */
+    if (strlen(line) == sizeof line - 1 && line[sizeof line - 2] != '\n' && ungetc(getc(f), f) != EOF) {
+      fclose(f);
+      strcpy(line + 20, "...");
+      return fail(err, errlen, path, lineno, "line", line, "longer than 254 characters");
+    }
     if (hash)
       *hash = '\0';
     key = trim(line);

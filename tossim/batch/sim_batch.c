@@ -19,7 +19,9 @@
  * and is not booted, --motes defaults to n + 1, and the run ends when the
  * room has evaluated --iterations iterations (or at --seconds, if sooner). */
 
+#include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -84,6 +86,21 @@ static unsigned long parse_count(const char *opt, const char *v, double lo, doub
   return (unsigned long)x;
 }
 
+/* A seed is a whole number of up to 64 bits, read exactly (not through a
+ * double, which would merge seeds above 2^53). */
+static unsigned long long parse_seed(const char *opt, const char *v)
+{
+  char *end;
+  errno = 0;
+  unsigned long long x = strtoull(v, &end, 10);
+  if (errno || end == v || *end || !isdigit((unsigned char)v[0])) {
+    char msg[128];
+    snprintf(msg, sizeof msg, "%s needs a whole number from 0 to %llu, not '%%s'", opt, ULLONG_MAX);
+    usage_error(msg, v);
+  }
+  return x;
+}
+
 static void help(void)
 {
   puts("usage: simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]\n"
@@ -117,7 +134,14 @@ static void read_scenario(options_t *o, const char *path)
     exit(2);
   }
   char line[1024];
+  int lineno = 0;
   while (fgets(line, sizeof line, f)) {
+    lineno++;
+    if (strlen(line) == sizeof line - 1 && line[sizeof line - 2] != '\n' && ungetc(getc(f), f) != EOF) {
+      fprintf(stderr, "simapp: error: %s, line %d: longer than %d characters\n", path, lineno,
+              (int)sizeof line - 2);
+      exit(2);
+    }
     char *hash = strchr(line, '#');
     if (hash)
       *hash = 0;
@@ -169,7 +193,7 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
     else if (strcmp(a, "--snapshot") == 0)
       o->snapshots = v;
     else if (strcmp(a, "--seed") == 0)
-      o->seed = (unsigned long long)parse_number(a, v, 0, 1.8e19);
+      o->seed = parse_seed(a, v);
     else if (strcmp(a, "--channel") == 0) {
       if (strcmp(v, "ideal") && strcmp(v, "radio"))
         usage_error("--channel is 'radio' or 'ideal', not '%s'", v);
