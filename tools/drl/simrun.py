@@ -1,6 +1,7 @@
 """Building simulator applications and running the batch runner."""
 
 import os
+import re
 import subprocess
 
 from . import paths
@@ -28,7 +29,11 @@ def build(app, variables=None):
     with paths.build_lock():
         done = subprocess.run(["make", "-s", "sim"] + words, cwd=d, capture_output=True, text=True)
     if done.returncode != 0:
-        raise RunError("make sim %s in %s failed:\n%s" % (" ".join(words), d, done.stderr.strip()))
+        # make's own "*** ... Error 1" lines say nothing the tool's message does not.
+        why = [l for l in done.stderr.strip().splitlines() if not re.match(r"make(\[\d+\])?: \*\*\*", l)]
+        if len(why) == 1:
+            raise RunError(why[0])
+        raise RunError("make sim %s in %s failed:\n%s" % (" ".join(words), d, "\n".join(why) or "no output"))
     where = subprocess.run(["make", "-s", "builddir"] + words, cwd=d, capture_output=True, text=True)
     if where.returncode != 0:
         raise RunError("make builddir in %s failed:\n%s" % (d, where.stderr.strip()))

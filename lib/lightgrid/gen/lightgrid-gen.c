@@ -139,6 +139,45 @@ static void write_initializer(FILE *f, const lg_setting_t *s)
   fprintf(f, "#define LG_SETTING_TAG 0x%04x\n\n", setting_tag(s));
 }
 
+/* The learners carry a reward as reward x 256 in an int32 (lib/drl: the
+ * local reward, the global one for GR, a mote's own plus its neighbours'
+ * weighted shares for DR), so no such sum may pass INT32_MAX / 256. A
+ * setting whose rewards could is refused here, before any learner is built
+ * on it, naming the bound it breaks. */
+#define REWARD_LIMIT (INT32_MAX / 256)
+
+static int rewards_fit(const char *source, const lg_setting_t *s)
+{
+  int32_t lmin, lmax, gmin, gmax;
+  int64_t local, neighbourhood;
+  uint8_t i, most = 0;
+  struct { const char *name; int64_t value; } bounds[4];
+
+  lg_reward_bounds(s, &lmin, &lmax, &gmin, &gmax);
+  for (i = 0; i < s->motes; i++)
+    if (popcount8(lg_neighbours(s, i)) > most)
+      most = (uint8_t)popcount8(lg_neighbours(s, i));
+  local = -(int64_t)lmin > lmax ? -(int64_t)lmin : lmax;
+  neighbourhood = local * (1 + most);
+  bounds[0].name = "the global reward's minimum";
+  bounds[0].value = gmin;
+  bounds[1].name = "the global reward's maximum";
+  bounds[1].value = gmax;
+  bounds[2].name = "a local reward";
+  bounds[2].value = local;
+  bounds[3].name = "a mote's local reward with its neighbours' (the largest neighbourhood)";
+  bounds[3].value = neighbourhood;
+  for (i = 0; i < 4; i++)
+    if (bounds[i].value > REWARD_LIMIT || bounds[i].value < -(int64_t)REWARD_LIMIT) {
+      fprintf(stderr, "lightgrid-gen: %s: %s reaches %lld, beyond the learners' fixed-point range: "
+              "they carry rewards x 256 in 32 bits, so every reward must stay within +-%ld "
+              "(scale the setting's rewards and costs down)\n",
+              source, bounds[i].name, (long long)bounds[i].value, (long)REWARD_LIMIT);
+      return 0;
+    }
+  return 1;
+}
+
 static void write_header(FILE *f, const char *source, const lg_setting_t *s)
 {
   int32_t lmin, lmax, gmin, gmax;
@@ -211,6 +250,9 @@ int main(int argc, char **argv)
     fprintf(stderr, "%s\n", err);
     return 1;
   }
+
+  if (!rewards_fit(source, &s))
+    return 1;
 
   f = out ? fopen(out, "w") : stdout;
   if (!f) {
