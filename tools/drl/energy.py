@@ -157,3 +157,6 @@ def bench(out=print):
         "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2; "
         "the simulator charges CPU cycles per handler run from each image's handler table (make mica2 handlers: "
         "Blink and SerialCounter 5 s, RadioCounter 5 s on two motes, LightGrid 30 iterations)")
+    # What LightGrid's LED figures rest on: the messages each target delivered.
+    from . import radiocmp
+    radiocmp.bench(out)
