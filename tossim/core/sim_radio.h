@@ -10,7 +10,9 @@
  * found clear, the frame goes on the air a turnaround later
  * (SIM_RADIO_TURNAROUND_TICKS), in which others still find it clear. A
  * backoff waits while its mote hears a frame and goes on with what is left
- * when the channel clears (the CC1000 counts idle byte times only).
+ * when the channel clears (the chip's CSMA too counts idle byte times only,
+ * but draws a congestion backoff afresh on hearing a preamble: see
+ * SIM_RADIO_TURNAROUND_TICKS).
  * A receiver locks onto the first transmission it hears while listening; any
  * other transmission it hears before that one ends corrupts it (a collision)
  * and is itself lost. A frame that survives is still dropped with its link's
@@ -29,14 +31,21 @@
 #define SIM_RADIO_MAX_FRAME 255            /* header + payload; the length is a byte */
 #define SIM_RADIO_BROADCAST 0xffff
 #define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
-/* From the clear-channel reading to the carrier on the air: the RSSI sample
- * (one ADC conversion, about 110 us), the switch to TX, whose PA stays off
- * for the 250 + 20 us the synthesizer takes to settle, and the wait for the
- * byte clock to send the first preamble byte (up to 417 us). A mote whose
- * backoff ends within that time of another's finds the channel clear too,
- * and the two frames collide, as on the chip. (CQL on Setting 2, 100
- * iterations: a mote misses 75-90 of its 400 neighbour messages with 800 us,
- * 95-102 on the chip network; RadioCounter's deliveries within 5 %.) */
+/* From the clear-channel reading to the carrier on the air. On the chip
+ * network the byte tick whose RSSI reading is clear is followed 160-220 us
+ * later by the switch to TX (the SPI interrupt, one RSSI conversion, bus
+ * writes) and 320-370 us after that by the PA (250 + 20 us of settling):
+ * 480-590 us. This model's backoffs run in step from the instant they start
+ * or resume, where each chip's byte clock keeps the phase of its own last
+ * mode change, and go on with what is left after a frame, where the chip's
+ * CC1000CsmaP draws 1-16 bytes afresh at every preamble and sync-search
+ * byte; with 800 us (two backoffs that end in the same or the next byte
+ * collide) the two agree within the chip's own spread, and RadioCounter's
+ * deliveries within 5 %. CQL on Setting 2, 100 iterations, seeds 1-10: of
+ * the 2,000 deltas the motes send each other in a run, 1,625 are heard here
+ * and 1,586 on the chip network (collisions 280 and 300); a mote misses 85
+ * of its 400 deltas here, 89 and 98 on the chip for two builds that differ
+ * in code layout only, while one seed alone moves it by 10 either way. */
 #define SIM_RADIO_TURNAROUND_TICKS (8000000LL)  /* 800 us */
 
 typedef struct {
