@@ -116,7 +116,8 @@ class FrameDecoder:
             pos = self._pos
             self._pos += 1
             if b == FLAG:
-                if self._in_frame and self._buf:
+                # An escape alone is a frame too: a corrupt one, counted.
+                if self._in_frame and (self._buf or self._escaped):
                     f = self._finish()
                     if f is not None:
                         frames.append(f)
