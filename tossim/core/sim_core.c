@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "sim_core.h"
+#include "sim_eeprom.h"
 #include "sim_energy.h"
 #include "sim_radio.h"
 #include "sim_serial.h"
@@ -128,7 +129,7 @@ int sim_init(int n)
   }
   max_motes = n;
   sim_reset();
-  if (sim_radio_init(n) || sim_energy_init(n) || sim_serial_init(n))
+  if (sim_radio_init(n) || sim_energy_init(n) || sim_serial_init(n) || sim_eeprom_init(n))
     return -1;
   return 0;
 }
