@@ -1,0 +1,129 @@
+#include "chaskey.h"
+
+#include <string.h>
+
+/* Rotations as an 8-bit core does them cheaply: whole bytes (8, 16) are
+ * register moves, and what is left is done a bit at a time; avr-gcc would
+ * turn (x << 5) | (x >> 27) into a 27-step shift loop. */
+static inline uint32_t rotl1(uint32_t x) { return (x << 1) | (x >> 31); }
+static inline uint32_t rotr1(uint32_t x) { return (x >> 1) | (x << 31); }
+static inline uint32_t rotl8(uint32_t x) { return (x << 8) | (x >> 24); }
+static inline uint32_t rotl16(uint32_t x) { return (x << 16) | (x >> 16); }
+static inline uint32_t rotl5(uint32_t x) { return rotl1(rotl1(rotl1(rotl1(rotl1(x))))); }
+static inline uint32_t rotl7(uint32_t x) { return rotr1(rotl8(x)); }
+static inline uint32_t rotl13(uint32_t x) { return rotr1(rotr1(rotr1(rotl16(x)))); }
+
+/* Four words in registers, and optimized for speed even in a -Os image:
+ * at -Os avr-gcc shifts 32-bit words one bit per loop pass, which makes a
+ * MAC ten times slower. */
+static void permute(uint32_t v[4]) __attribute__((optimize("O2")));
+static void permute(uint32_t v[4])
+{
+  uint32_t v0 = v[0], v1 = v[1], v2 = v[2], v3 = v[3];
+  uint8_t r;
+  for (r = 0; r < 12; r++) {
+    v0 += v1; v1 = rotl5(v1);  v1 ^= v0; v0 = rotl16(v0);
+    v2 += v3; v3 = rotl8(v3);  v3 ^= v2;
+    v0 += v3; v3 = rotl13(v3); v3 ^= v0;
+    v2 += v1; v1 = rotl7(v1);  v1 ^= v2; v2 = rotl16(v2);
+  }
+  v[0] = v0;
+  v[1] = v1;
+  v[2] = v2;
+  v[3] = v3;
+}
+
+/* Doubling in GF(2^128) with the polynomial x^128 + x^7 + x^2 + x + 1. */
+static void times_two(uint32_t out[4], const uint32_t in[4])
+{
+  out[0] = (in[0] << 1) ^ ((in[3] >> 31) ? 0x87u : 0u);
+  out[1] = (in[1] << 1) | (in[0] >> 31);
+  out[2] = (in[2] << 1) | (in[1] >> 31);
+  out[3] = (in[3] << 1) | (in[2] >> 31);
+}
+
+static uint32_t load32(const uint8_t *p)
+{
+  return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+void auth_chaskey_init(auth_chaskey_key_t *key, const uint8_t bytes[16])
+{
+  uint8_t i;
+  for (i = 0; i < 4; i++)
+    key->k[i] = load32(bytes + 4 * i);
+  times_two(key->k1, key->k);
+  times_two(key->k2, key->k1);
+}
+
+static void absorb(uint32_t v[4], const uint8_t block[16])
+{
+  uint8_t i;
+  for (i = 0; i < 4; i++)
+    v[i] ^= load32(block + 4 * i);
+}
+
+/* Feeds a message given in up to two pieces, block by block: every block
+ * but the last is absorbed and permuted; the last, padded with 0x01 and
+ * zeros when short, is whitened with k1 (whole) or k2 (padded) before and
+ * after the final permutation. */
+static void mac(const auth_chaskey_key_t *key, const uint8_t *a, uint16_t alen, const uint8_t *b, uint16_t blen,
+                uint8_t *tag, uint8_t taglen)
+{
+  uint32_t v[4];
+  uint8_t block[16], fill = 0, i;
+  const uint32_t *l;
+  uint16_t left = alen + blen;
+  memcpy(v, key->k, sizeof v);
+  while (left > 16) {
+    /* gather the next 16 bytes from a, then b */
+    for (fill = 0; fill < 16; fill++) {
+      if (alen) {
+        block[fill] = *a++;
+        alen--;
+      } else {
+        block[fill] = *b++;
+        blen--;
+      }
+    }
+    absorb(v, block);
+    permute(v);
+    left -= 16;
+  }
+  for (fill = 0; fill < left; fill++) {
+    if (alen) {
+      block[fill] = *a++;
+      alen--;
+    } else {
+      block[fill] = *b++;
+      blen--;
+    }
+  }
+  if (left == 16) {
+    l = key->k1;
+  } else {
+    l = key->k2;
+    block[fill++] = 0x01;
+    while (fill < 16)
+      block[fill++] = 0;
+  }
+  absorb(v, block);
+  for (i = 0; i < 4; i++)
+    v[i] ^= l[i];
+  permute(v);
+  for (i = 0; i < 4; i++)
+    v[i] ^= l[i];
+  for (i = 0; i < taglen && i < 16; i++)
+    tag[i] = (uint8_t)(v[i / 4] >> (8 * (i % 4)));
+}
+
+void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
+                      uint8_t restlen, uint8_t *tag, uint8_t taglen)
+{
+  mac(key, head, 16, rest, restlen, tag, taglen);
+}
+
+void auth_chaskey(const auth_chaskey_key_t *key, const uint8_t *m, uint16_t len, uint8_t *tag, uint8_t taglen)
+{
+  mac(key, m, len, NULL, 0, tag, taglen);
+}
