@@ -289,7 +289,9 @@ def lightgrid_boot_s(tmp_path_factory):
         main = [(c, v) for c, a, v in register_writes(trace, 1, boot, boot + CPU_HZ // 10) if a == 0]
         assert main[-1][1] == MAIN_RX, main
         times.append(main[-1][0] / CPU_HZ)
-    assert times[0] == times[1]
+    # The same work at both boots but for the authentication's epoch, which
+    # goes to the other EEPROM slot at the reboot: a few cycles apart.
+    assert abs(times[0] - times[1]) < 64 / CPU_HZ, times
     return times[0]
 
 
@@ -365,9 +367,11 @@ def test_a_late_or_rebooted_mote_misses_only_the_iterations_it_was_away_for(ligh
         windows[mote] = gone | {joined}
         misses = [k for k in missed(run, mote) if k in windows[mote]]
         assert len(misses) <= len(gone) + 1, (mote, misses, sorted(gone))
-    # what mote 3 had to miss: the two beacons before its boot
-    assert len([k for k, t in beacon.items() if t < LATE_AT]) == 2
-    assert set(missed(run, LATE)) >= {0, 1}
+    # what mote 3 had to miss: the beacons before its boot (one, with the
+    # authenticated radio's longer frames and the room's later start; two
+    # without)
+    early = {k for k, t in beacon.items() if t < LATE_AT}
+    assert early and set(missed(run, LATE)) >= early
     sporadic = []
     for mote in range(1, 6):
         for k in missed(run, mote):

@@ -48,6 +48,8 @@ typedef nx_struct lightgrid_status {
   nx_uint8_t action;          /* the level it chose last */
   nx_uint8_t greedy;          /* its greedy action in `state` */
   nx_uint8_t flags;
+  nx_uint32_t auth_forged;    /* frames refused: bad tag (tos/lib/auth; 0 without AUTH) */
+  nx_uint32_t auth_replayed;  /* frames refused: a counter not above the sender's last */
 } lightgrid_status_t;
 
 typedef nx_struct lightgrid_traffic {

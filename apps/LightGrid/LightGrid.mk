@@ -49,12 +49,38 @@ ROOM_DEFINES := -DROOM_ENVIRONMENT=$(ROOM_ENV_$(ENVIRONMENT)) -DROOM_RHO16=$(RHO
   -DROOM_SEED=$(SEED)ULL -DROOM_ITERATIONS=$(ITERATIONS)UL
 ROOM_TAG := $(ENVIRONMENT)$(if $(filter-out deterministic,$(ENVIRONMENT)),-rho$(RHO))-seed$(SEED)-$(ITERATIONS)
 
+# --- authentication ----------------------------------------------------------------
+# Every neighbour and room message carries a counter and a Chaskey-12 tag under
+# the network key (tos/lib/auth): AUTH=0 builds without, KEY=<32 hex digits>
+# sets the key (the same for the motes and the room node of a network).
+AUTH ?= 1
+KEY ?=
+ifeq ($(filter 0 1,$(AUTH)),)
+$(error AUTH=$(AUTH) is not 0 (no authentication) or 1)
+endif
+ifneq ($(KEY),)
+ifeq ($(shell echo '$(KEY)' | grep -Ex '[0-9a-fA-F]{32}'),)
+$(error KEY=$(KEY) is not a network key: 32 hex digits (16 bytes), e.g. KEY=000102030405060708090a0b0c0d0e0f)
+endif
+endif
+ifeq ($(AUTH),1)
+AUTH_DEFINES := -DAM_AUTH -I$(LIGHTGRID_ROOT)/tos/lib/auth -I$(LIGHTGRID_ROOT)/lib/auth \
+  $(if $(KEY),-DAUTH_KEY='{$(shell echo '$(KEY)' | sed 's/../0x&,/g')}')
+# Room for the trailer (counter and tag) beside the learners' 64-byte payloads.
+AM_DATA_LENGTH := 72
+AUTH_TAG := $(if $(KEY),-key$(shell echo '$(KEY)' | md5sum | cut -c1-8))
+else
+AUTH_DEFINES :=
+AM_DATA_LENGTH := 64
+AUTH_TAG := -noauth
+endif
+
 # --- build directory, generated files, flags -------------------------------------
 # A build directory per learner, setting and extra flags (DEFINES, e.g.
 # DEFINES="-DDRL_GAMMA16=0"), so that builds of different cases live side by side.
 DEFINES ?=
 DEFINES_TAG := $(if $(strip $(DEFINES)),-$(shell echo '$(strip $(DEFINES))' | md5sum | cut -c1-8))
-BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(LIGHTGRID_BUILD_TAG)$(DEFINES_TAG)
+BUILDDIR := build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))$(LIGHTGRID_BUILD_TAG)$(DEFINES_TAG)$(AUTH_TAG)
 GEN_DIR := $(BUILDDIR)/gen
 ifneq ($(IS_GAME),)
 LIGHTGRID_GEN := $(LIGHTGRID_ROOT)/lib/games/build/game-gen
@@ -66,8 +92,9 @@ endif
 VE_GEN := $(LIGHTGRID_ROOT)/lib/drl/ve/build/ve-gen
 PREBUILD := $(GEN_DIR)/LightGridSetting.h $(GEN_DIR)/VePlan.h
 # Room for the serial reports (lightgrid_traffic is 37 bytes), the learners' messages
-# (a VE table over three motes is 57) and the room's outcome (6 + 5 per mote).
-override CFLAGS += $(DEFINES) -DTOSH_DATA_LENGTH=64 -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
+# (a VE table over three motes is 57) and the room's outcome (6 + 5 per mote), and
+# with authentication for its trailer too (AM_DATA_LENGTH).
+override CFLAGS += $(DEFINES) $(AUTH_DEFINES) -DTOSH_DATA_LENGTH=$(AM_DATA_LENGTH) -I$(DRL_DIR) -I$(LIGHTGRID_ROOT)/lib/drl \
   -I$(LIGHTGRID_ROOT)/lib/drl/ve -I$(LIGHTGRID_ROOT)/lib/lightgrid -I$(LIGHTGRID_APP) -I$(GEN_DIR)
 
 # --- the Mica2 --------------------------------------------------------------------
@@ -92,7 +119,7 @@ endif
 # room, seed 1), in the time the iterations take at the image's period.
 ifeq ($(LIGHTGRID_ROLE),mote)
 HANDLER_ITERATIONS := 30
-HANDLER_ROOM_DIR := $(LIGHTGRID_ROOT)/apps/RoomNode/build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))-deterministic-seed1-$(HANDLER_ITERATIONS)$(DEFINES_TAG)
+HANDLER_ROOM_DIR := $(LIGHTGRID_ROOT)/apps/RoomNode/build/$(DRL)-$(basename $(notdir $(SETTING_FILE)))-deterministic-seed1-$(HANDLER_ITERATIONS)$(DEFINES_TAG)$(AUTH_TAG)
 MICA2_HANDLER_MOTES := $(SETTING_MOTES)
 MICA2_HANDLER_PEERS := 0=$(HANDLER_ROOM_DIR)/mica2/main.exe
 MICA2_HANDLER_PREREQS := lightgrid-handler-room
@@ -103,7 +130,7 @@ MICA2_HANDLER_SECONDS = $(shell awk "BEGIN { printf \"%.3f\", 1.5 + $$(echo LIGH
 .PHONY: lightgrid-handler-room
 lightgrid-handler-room: mica2
 	@$(MAKE) -s -C $(LIGHTGRID_ROOT)/apps/RoomNode mica2 DRL=$(DRL) SETTING=$(SETTING_FILE) \
-	  ITERATIONS=$(HANDLER_ITERATIONS) DEFINES='$(DEFINES)' >/dev/null
+	  ITERATIONS=$(HANDLER_ITERATIONS) DEFINES='$(DEFINES)' AUTH=$(AUTH) KEY=$(KEY) >/dev/null
 else ifneq ($(filter handlers,$(MAKECMDGOALS)),)
 $(error the room node's handler table is not measured: the packet simulator charges the motes' images (make mica2 handlers in apps/LightGrid))
 endif

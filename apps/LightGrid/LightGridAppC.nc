@@ -27,6 +27,11 @@ implementation {
   App.LocalTime -> LocalTimeMilliC;
   App.Leds -> LedsC;
 
+#ifdef AM_AUTH
+  components AuthActiveMessageC;
+  App.AuthStats -> AuthActiveMessageC;
+#endif
+
 #ifdef LIGHTGRID_WITH_ROOM_NODE
   /* The room node's image, for node 0 of the same simulation. */
   components RoomNodeC;

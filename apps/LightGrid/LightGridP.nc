@@ -25,6 +25,7 @@ module LightGridP @safe() {
     interface ActivityTime;
     interface LocalTime<TMilli>;
     interface Leds;
+    interface AuthStats;      /* wired when the radio authenticates (AUTH=1) */
   }
 }
 implementation {
@@ -284,6 +285,8 @@ implementation {
     m->greedy = call Learner.greedy(state);
     m->flags = (unchangedFor >= LIGHTGRID_SETTLED_AFTER ? LIGHTGRID_SETTLED : 0) |
                (finished ? LIGHTGRID_FINAL : 0);
+    m->auth_forged = call AuthStats.forged();
+    m->auth_replayed = call AuthStats.replayed();
     if (call StatusSend.send(AM_BROADCAST_ADDR, &statusMsg, sizeof(lightgrid_status_t)) == SUCCESS) {
       reporting = TRUE;
       trafficKind = 0;
@@ -332,4 +335,7 @@ implementation {
   event void TrafficSend.sendDone(message_t* msg, error_t err) {
     sendTraffic();
   }
+
+  default command uint32_t AuthStats.forged() { return 0; }
+  default command uint32_t AuthStats.replayed() { return 0; }
 }

@@ -60,6 +60,8 @@ typedef nx_struct room_status {
   nx_uint32_t bytes_received;
   nx_uint32_t send_failures;  /* sends refused or failed by the radio */
   nx_uint32_t reports_dropped;/* room_iteration reports lost: the serial queue was full */
+  nx_uint32_t auth_forged;    /* frames refused: bad tag (tos/lib/auth; 0 without AUTH) */
+  nx_uint32_t auth_replayed;  /* frames refused: a counter not above the sender's last */
 } room_status_t;
 
 #endif

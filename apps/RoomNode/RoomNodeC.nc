@@ -35,4 +35,8 @@ implementation {
   Room.StatusReport -> StatusSender;
   Room.ErrorSend -> ErrorSender;
   Room.Leds -> LedsC;
+#ifdef AM_AUTH
+  components AuthActiveMessageC;
+  Room.AuthStats -> AuthActiveMessageC;
+#endif
 }

@@ -48,6 +48,7 @@ module RoomNodeP @safe() {
     interface AMSend as StatusReport;
     interface AMSend as ErrorSend;
     interface Leds;
+    interface AuthStats;      /* wired when the radio authenticates (AUTH=1) */
   }
 }
 implementation {
@@ -376,6 +377,8 @@ implementation {
       s->bytes_received = traffic.bytesReceived;
       s->send_failures = traffic.sendFailures;
       s->reports_dropped = traffic.reportsDropped;
+      s->auth_forged = call AuthStats.forged();
+      s->auth_replayed = call AuthStats.replayed();
       if (call StatusReport.send(AM_BROADCAST_ADDR, &serialMsg, sizeof(room_status_t)) == SUCCESS) {
         serialBusy = TRUE;
         periodicNext = 1;
@@ -408,4 +411,7 @@ implementation {
   event void StatusReport.sendDone(message_t* msg, error_t err) { serialDone(); }
   event void MoteReport.sendDone(message_t* msg, error_t err) { serialDone(); }
   event void ErrorSend.sendDone(message_t* msg, error_t err) { }
+
+  default command uint32_t AuthStats.forged() { return 0; }
+  default command uint32_t AuthStats.replayed() { return 0; }
 }

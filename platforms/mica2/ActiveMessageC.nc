@@ -14,10 +14,24 @@ implementation {
   components CC1000ActiveMessageC as Radio;
 
   SplitControl = Radio;
+  AMPacket = Radio;
+  PacketAcknowledgements = Radio;
+#ifdef AM_AUTH
+  /* Every frame authenticated (tos/lib/auth). */
+  components AuthActiveMessageC as Auth;
+  Auth.SubSend -> Radio.AMSend;
+  Auth.SubReceive -> Radio.Receive;
+  Auth.SubSnoop -> Radio.Snoop;
+  Auth.SubPacket -> Radio;
+  Auth.AMPacket -> Radio;
+  AMSend = Auth;
+  Receive = Auth.Receive;
+  Snoop = Auth.Snoop;
+  Packet = Auth;
+#else
   AMSend = Radio;
   Receive = Radio.Receive;
   Snoop = Radio.Snoop;
   Packet = Radio;
-  AMPacket = Radio;
-  PacketAcknowledgements = Radio;
+#endif
 }

@@ -188,6 +188,7 @@ DEFAULT_CLASSES = (
                  "tos/interfaces/**", "**/avr/include/**", "platforms/mica2/BusyWaitMicroC.nc"]),
     ("learner", ["lib/drl/**"]),
     ("radio", ["platforms/mica2/chips/cc1000/**", "tos/system/AM*.nc"]),
+    ("auth", ["tos/lib/auth/**", "lib/auth/**"]),
     ("app", ["apps/**"]),
     ("os", ["**"]),
 )

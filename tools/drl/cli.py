@@ -164,7 +164,8 @@ def cmd_run(args):
             for env in args.environment:
                 for rho in (args.rho if env != "deterministic" else args.rho[:1]):
                     groups.append([experiment.params(a, setting, env, rho, args.iterations, args.seed + k,
-                                                     args.channel, args.loss, energy=not args.no_energy)
+                                                     args.channel, args.loss, energy=not args.no_energy,
+                                                     auth=not args.no_auth)
                                     for k in range(args.runs)])
     runs = [p for g in groups for p in g]
     try:
@@ -277,6 +278,12 @@ def cmd_bench(args):
         try:
             energy.bench()
         except (chip.ChipError, testbed.TestbedError, energy.EnergyError) as e:
+            fail(str(e))
+    if args.case in ("all", "auth"):
+        from drl import authbench, chip, testbed
+        try:
+            authbench.bench()
+        except (chip.ChipError, testbed.TestbedError, experiment.ExperimentError) as e:
             fail(str(e))
     if args.case in ("all", "testbed"):
         from drl import chip, testbed
@@ -416,6 +423,9 @@ def parser():
     r.add_argument("--no-energy", action="store_true",
                    help="do not build and measure the Mica2 image's handler table (make mica2 handlers); "
                         "CPU and total energy are then unknown (null)")
+    r.add_argument("--no-auth", action="store_true",
+                   help="motes whose radio does not authenticate (AUTH=0 builds); by default every "
+                        "neighbour and room message carries a counter and a Chaskey-12 tag")
     r.set_defaults(func=cmd_run)
 
     w = sub.add_parser("watch", help="one run drawn at chosen iterations (text, or a PNG)")
@@ -460,7 +470,7 @@ def parser():
                                      "chip: simulated seconds per wall second of mica2-net; testbed: every learner on six "
                                      "simulated Mica2s (sizes, stack, cycles, bytes, duty, period); energy: the "
                                      "packet simulator's ledger against the chip's")
-    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip", "testbed", "energy"),
+    b.add_argument("case", nargs="?", choices=("all", "lightgrid", "radio-counter", "chip", "testbed", "energy", "auth"),
                    default="all")
     b.add_argument("--seconds", type=positive(int), default=None,
                    help="simulated seconds per run (default 3600; chip: 20)")

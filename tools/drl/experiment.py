@@ -56,42 +56,47 @@ def setting_label(setting):
 _builds = {}
 
 
-def build(algorithm, setting, defines=""):
+def make_variables(algorithm, path, defines="", auth=True):
+    """The make variables of a LightGrid build: learner, setting file, extra
+    -D flags, and AUTH=0 for radios that do not authenticate."""
+    variables = {"DRL": algorithm, "SETTING": path}
+    if defines:
+        variables["DEFINES"] = defines
+    if not auth:
+        variables["AUTH"] = "0"
+    return variables
+
+
+def build(algorithm, setting, defines="", auth=True):
     """The simulator build of LightGrid for this learner and setting, with
     extra -D flags (built once per process)."""
     if algorithm not in algorithms():
         raise ExperimentError("no algorithm '%s' (known: %s)" % (algorithm, ", ".join(algorithms())))
     path = setting_file(setting)
-    key = (algorithm, path, defines)
+    key = (algorithm, path, defines, auth)
     if key not in _builds:
-        variables = {"DRL": algorithm, "SETTING": path}
-        if defines:
-            variables["DEFINES"] = defines
-        _builds[key] = simrun.build(APP, variables)
+        _builds[key] = simrun.build(APP, make_variables(algorithm, path, defines, auth))
     return _builds[key]
 
 
 _charges = {}
 
 
-def cpu_charges(algorithm, setting, defines=""):
+def cpu_charges(algorithm, setting, defines="", auth=True):
     """(charge table path, None) for this learner and setting's simulator
     build, from the Mica2 mote image's handler table (make mica2 handlers,
     measured once per image); (None, why) when there can be no table: the
     learner or the setting does not run on a Mica2."""
     path = setting_file(setting)
-    key = (algorithm, path, defines)
+    key = (algorithm, path, defines, auth)
     if key not in _charges:
         if algorithm == "central":
             _charges[key] = (None, "the centralized learner does not run on a Mica2 (its table does not fit)")
         elif path.endswith(".game"):
             _charges[key] = (None, "matrix games are played by the simulator's room only")
         else:
-            variables = {"DRL": algorithm, "SETTING": path}
-            if defines:
-                variables["DEFINES"] = defines
-            image_dir = simrun.handler_table(APP, variables)
-            sim_dir = build(algorithm, setting, defines)
+            image_dir = simrun.handler_table(APP, make_variables(algorithm, path, defines, auth))
+            sim_dir = build(algorithm, setting, defines, auth)
             try:
                 _charges[key] = (handlers.charge_file(image_dir, sim_dir), None)
             except handlers.HandlerError as e:
@@ -142,8 +147,9 @@ def case_name(p):
     """What names a case: everything of the parameters but the seed."""
     rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
     loss = "-loss%g" % p["loss"] if p.get("loss") else ""
-    return "%s-%s-%s%s-%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
-                                p["channel"], loss)
+    auth = "" if p.get("auth", True) else "-noauth"
+    return "%s-%s-%s%s-%s%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
+                                  p["channel"], loss, auth)
 
 
 def run_name(p):
@@ -151,10 +157,11 @@ def run_name(p):
 
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
-           channel="ideal", loss=0.0, energy=False):
+           channel="ideal", loss=0.0, energy=False, auth=True):
     """A run's parameters. With energy, the CPU's energy is charged from the
     Mica2 image's handler table (built and measured first if need be);
-    without, CPU and total energy are None: unknown, not estimated."""
+    without, CPU and total energy are None: unknown, not estimated. With
+    auth (the default), the motes' radio authenticates every message."""
     if environment not in ENVIRONMENTS:
         raise ExperimentError("environment '%s' is not one of %s" % (environment, ", ".join(ENVIRONMENTS)))
     if channel not in CHANNELS:
@@ -163,13 +170,14 @@ def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=
         raise ExperimentError("link loss needs the packet-level radio (--channel radio)")
     return {"algorithm": algorithm, "setting": str(setting), "environment": environment,
             "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel,
-            "loss": float(loss), "energy": bool(energy)}
+            "loss": float(loss), "energy": bool(energy), "auth": bool(auth)}
 
 
 def run(p, snapshots=()):
     """One run: its result as a dict (what a result file holds)."""
-    sim_dir = build(p["algorithm"], p["setting"])
-    charges, why = cpu_charges(p["algorithm"], p["setting"]) if p.get("energy") else (None, "not asked for")
+    auth = p.get("auth", True)
+    sim_dir = build(p["algorithm"], p["setting"], auth=auth)
+    charges, why = cpu_charges(p["algorithm"], p["setting"], auth=auth) if p.get("energy") else (None, "not asked for")
     status_cls, traffic_cls = message_classes()
     with tempfile.TemporaryDirectory() as tmp:
         res = simrun.batch(sim_dir, charges=charges, setting=setting_file(p["setting"]), environment=p["environment"],

@@ -62,9 +62,10 @@ def run_all(runs, out_dir, jobs=1, force=False, progress=False):
         else:
             todo.append((name, path, p))
     for name, path, p in todo:
-        experiment.build(p["algorithm"], p["setting"])
+        auth = p.get("auth", True)
+        experiment.build(p["algorithm"], p["setting"], auth=auth)
         if p.get("energy"):
-            experiment.cpu_charges(p["algorithm"], p["setting"])   # make mica2 handlers, once per image
+            experiment.cpu_charges(p["algorithm"], p["setting"], auth=auth)   # make mica2 handlers, once per image
     if todo:
         experiment.message_classes()   # generates the decoders before threads share them
     bar = Progress(len(todo), progress and len(todo) > 0)

@@ -74,11 +74,16 @@ def mote_reports(data):
             "traffic": traffic, "room_traffic": room, "errors": d["lightgrid_error"], "corrupt": corrupt}
 
 
-def variables(learner, setting, iterations, seed=1, environment="deterministic", rho=0.2, defines=""):
+def variables(learner, setting, iterations, seed=1, environment="deterministic", rho=0.2, defines="",
+              auth=True, key=""):
     v = {"DRL": learner, "SETTING": str(setting), "ITERATIONS": int(iterations), "SEED": int(seed),
          "ENVIRONMENT": environment, "RHO": rho}
     if defines:
         v["DEFINES"] = defines
+    if not auth:
+        v["AUTH"] = "0"
+    if key:
+        v["KEY"] = key
     return v
 
 
@@ -97,7 +102,7 @@ def build_mica2(learner, setting, iterations, **kw):
     """(room node image, mote image) for the Mica2."""
     v = variables(learner, setting, iterations, **kw)
     room_words = ["%s=%s" % kv for kv in sorted(v.items())]
-    mote_words = ["%s=%s" % kv for kv in sorted(v.items()) if kv[0] in ("DRL", "SETTING", "DEFINES")]
+    mote_words = ["%s=%s" % kv for kv in sorted(v.items()) if kv[0] in ("DRL", "SETTING", "DEFINES", "AUTH", "KEY")]
     return (_make_mica2(ROOM_APP, room_words), _make_mica2(experiment.APP_DIR, mote_words))
 
 
@@ -197,6 +202,7 @@ def measure(learner, setting, iterations=120, seed=1, skip=4):
         "learner_cycles_max": int(col("learner").max()),
         "radio_cycles_median": float(np.median(col("radio"))),
         "radio_cycles_max": int(col("radio").max()),
+        "auth_cycles_median": float(np.median(col("auth"))),
         "active_cycles_median": float(np.median(cycles.sum(axis=1))),
         "radio_tx_bytes_per_iteration": sum(m["tx_bytes"] for m in motes) / len(motes) / max(learnt, 1),
         "cpu_duty_cycle": float(np.mean([m["cpu_active_cycles"] / m["cycles"] for m in motes])),

@@ -18,10 +18,24 @@ implementation {
   Header.ActiveMessageAddress -> ActiveMessageAddressC;
 
   SplitControl = SimActiveMessageP;
+  AMPacket = Header;
+  PacketAcknowledgements = SimActiveMessageP;
+#ifdef AM_AUTH
+  /* Every frame authenticated (tos/lib/auth), as on the Mica2. */
+  components AuthActiveMessageC as Auth;
+  Auth.SubSend -> SimActiveMessageP.AMSend;
+  Auth.SubReceive -> SimActiveMessageP.Receive;
+  Auth.SubSnoop -> SimActiveMessageP.Snoop;
+  Auth.SubPacket -> Header;
+  Auth.AMPacket -> Header;
+  AMSend = Auth;
+  Receive = Auth.Receive;
+  Snoop = Auth.Snoop;
+  Packet = Auth;
+#else
   AMSend = SimActiveMessageP;
   Receive = SimActiveMessageP.Receive;
   Snoop = SimActiveMessageP.Snoop;
   Packet = Header;
-  AMPacket = Header;
-  PacketAcknowledgements = SimActiveMessageP;
+#endif
 }

@@ -3,9 +3,16 @@
 #include "Exploration.h"
 #include "VariableElimination.h"
 
-/* A VE_UP message carries a whole table: it must fit one packet. */
-#if 3 + 2 * DRL_VE_MAX_TABLE > TOSH_DATA_LENGTH
-#error "cql: this setting's variable-elimination tables do not fit TOSH_DATA_LENGTH; raise it"
+/* A VE_UP message carries a whole table: it must fit one packet (less the
+ * authentication trailer when the radio carries one: tos/lib/auth). */
+#ifdef AM_AUTH
+#include "Auth.h"
+#define CQL_PAYLOAD_MAX (TOSH_DATA_LENGTH - AUTH_TRAILER_BYTES)
+#else
+#define CQL_PAYLOAD_MAX TOSH_DATA_LENGTH
+#endif
+#if 3 + 2 * DRL_VE_MAX_TABLE > CQL_PAYLOAD_MAX
+#error "cql: this setting's variable-elimination tables do not fit a packet's payload; raise TOSH_DATA_LENGTH"
 #endif
 
 module CQLP @safe() {
