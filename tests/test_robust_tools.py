@@ -41,6 +41,19 @@ def test_an_over_long_scenario_line_is_refused_not_split(sim_app, tmp_path):
     assert done.returncode == 0 and "motes: 3" in done.stdout
 
 
+def test_an_over_long_topology_line_is_refused_not_split(sim_app, tmp_path):
+    # Split at 511 characters, the comment's tail would add the link 0 -> 1.
+    topo = tmp_path / "topo.txt"
+    topo.write_text("gain 1 0 -50\n# " + "x" * 509 + "gain 0 1 -50\n")
+    one_error_line(run([simapp(sim_app), "--motes", "2", "--topology", str(topo)]), str(topo) + ":2:",
+                   "longer than 510 characters")
+    topo.write_text("gain 1 0 -50\n# " + "x" * 506 + "\n")                # a line of 509 is fine
+    assert run([simapp(sim_app), "--motes", "2", "--topology", str(topo)]).returncode == 0
+    topo.write_text("gain 1 0 -50\ngain 1 1 -50\n")
+    one_error_line(run([simapp(sim_app), "--motes", "2", "--topology", str(topo)]), str(topo) + ":2:",
+                   "a link from mote 1 to itself")
+
+
 def test_an_over_long_game_line_is_refused_not_split(tmp_path):
     subprocess.run(["make", "-s", "-C", os.path.join(ROOT, "lib", "games")], check=True)
     game = tmp_path / "g.game"

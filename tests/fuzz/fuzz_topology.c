@@ -6,18 +6,15 @@
  * The input is the text of a topology file, read by a simulation of
  * FUZZ_MOTES motes. Properties:
  *  - it returns 0 or -1; on -1 sim_last_error() is a non-empty one-line
- *    message (naming the file and line: see FUZZ_TOPOLOGY_STRICT);
+ *    message naming the file;
  *  - on 0, the links are exactly those the file describes, read here from
  *    the format in sim_radio.h: a link exists iff a gain or loss line names
  *    the pair, its gain is the last gain line's value (0 if none), its loss
  *    the last loss line's value (0 if none);
  *  - no out-of-bounds access or leak (ASan, LeakSanitizer).
  *
- * Two known faults of the loader's line handling are checked only when built
- * with -DFUZZ_TOPOLOGY_STRICT (scripts/fuzz --strict): a line longer than the
- * loader's 511-character buffer is read as two lines (so the tail of a long
- * comment is obeyed), and a link from a mote to itself fails with a message
- * that names neither the file nor the line. Reproducers: tests/fuzz/known/. */
+ * A line longer than the loader's 511 characters is refused (not read as
+ * two lines), and so is a link from a mote to itself. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <math.h>
@@ -56,7 +53,7 @@ static int model_mote(const char *tok, int *out)
 }
 
 /* The file as sim_radio.h describes it: 1 accepted (links in m), 0 refused,
- * -1 when the line structure is one the strict checks are about. */
+ * -1 for what the model does not judge. */
 static int model(const char *text, model_link_t m[FUZZ_MOTES][FUZZ_MOTES])
 {
   memset(m, 0, sizeof(model_link_t) * FUZZ_MOTES * FUZZ_MOTES);
@@ -65,11 +62,8 @@ static int model(const char *text, model_link_t m[FUZZ_MOTES][FUZZ_MOTES])
     size_t len = nl ? (size_t)(nl - text) + 1 : strlen(text);
     char line[4096], *tok[5], *save, *t;
     int n = 0, src, dst;
-    if (len > LOADER_LINE_MAX) {
-#ifndef FUZZ_TOPOLOGY_STRICT
-      return -1;
-#endif
-    }
+    if (len > LOADER_LINE_MAX)
+      return 0;
     if (len >= sizeof line)
       return -1;
     memcpy(line, text, len);
@@ -92,13 +86,8 @@ static int model(const char *text, model_link_t m[FUZZ_MOTES][FUZZ_MOTES])
       v = strtod(tok[3], &end);
       if (errno || *end || end == tok[3] || !isfinite(v))
         return 0;
-      if (src == dst) {
-#ifdef FUZZ_TOPOLOGY_STRICT
+      if (src == dst)
         return 0;
-#else
-        return -1;
-#endif
-      }
       if (tok[0][0] == 'g') {
         m[src][dst].gain = (float)v;
       } else {
@@ -134,10 +123,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const char *e = sim_last_error();
     FUZZ_CHECK(e[0] != '\0', "failed without a message");
     FUZZ_CHECK(strlen(e) < 512 && strchr(e, '\n') == NULL, "message is not one line: %s", e);
-#ifdef FUZZ_TOPOLOGY_STRICT
     FUZZ_CHECK(strncmp(e, memfd_path, strlen(memfd_path)) == 0 && e[strlen(memfd_path)] == ':',
                "message does not name the file: %s", e);
-#endif
   }
 
   /* A NUL byte ends the model's string but not the loader's line. */

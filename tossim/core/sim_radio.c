@@ -222,6 +222,13 @@ int sim_radio_load_topology(const char *path)
   int rc = 0;
   while (rc == 0 && fgets(line, sizeof line, f)) {
     lineno++;
+    /* A longer line is refused, not split: its tail would read as a line of
+     * its own, and '# ... gain 0 1 -50' would add the link it comments out. */
+    if (strlen(line) == sizeof line - 1 && line[sizeof line - 2] != '\n' && ungetc(getc(f), f) != EOF) {
+      sim_set_error("%s:%d: longer than %d characters", path, lineno, (int)sizeof line - 2);
+      rc = -1;
+      break;
+    }
     char *hash = strchr(line, '#');
     if (hash)
       *hash = 0;
@@ -247,6 +254,9 @@ int sim_radio_load_topology(const char *path)
       rc = -1;
     } else if (parse_real(tok[3], &v)) {
       sim_set_error("%s:%d: '%s' is not a number", path, lineno, tok[3]);
+      rc = -1;
+    } else if (src == dst) {
+      sim_set_error("%s:%d: a link from mote %d to itself", path, lineno, src);
       rc = -1;
     } else if (tok[0][0] == 'g') {
       rc = sim_radio_add(src, dst, v);

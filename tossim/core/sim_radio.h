@@ -30,7 +30,6 @@
 #define SIM_RADIO_ACK_BYTES 16
 #define SIM_RADIO_MAX_FRAME 255            /* header + payload; the length is a byte */
 #define SIM_RADIO_BROADCAST 0xffff
-#define SIM_RADIO_STARTUP_TICKS (22000000LL)  /* 2.2 ms: crystal, then bias */
 /* From the clear-channel reading to the carrier on the air. On the chip
  * network the byte tick whose RSSI reading is clear is followed 160-220 us
  * later by the switch to TX (the SPI interrupt, one RSSI conversion, bus
