@@ -47,18 +47,16 @@ def pair(case):
     return _pairs[case]
 
 
-# LightGrid CQL's LEDs are left out: on the chip a mote misses about a
-# quarter of CQL's neighbour messages to collisions (five motes answer the
-# same message at once), in the packet simulator about a fifth; lost
-# messages change what CQL learns, so the two light different levels (0.76
-# of the chip's LED energy over 100 iterations). The ledger is exact for the
-# levels lit; the learning is what differs.
+# LightGrid CQL is compared over seeds 1-10 (energy.CQL_SEEDS): in one run a
+# mote loses different neighbour messages on the two targets, learns
+# differently and lights different levels (seed 1 alone: 0.76 of the chip's
+# LED energy); over seeds the learning, and the LEDs, compare.
 @pytest.mark.parametrize("case,components", [("blink", energy.COMPONENTS),
                                              ("serialcounter", energy.COMPONENTS),
                                              ("radiocounter", energy.COMPONENTS),
                                              ("radiocounter_pa_pow_ff", energy.COMPONENTS),
                                              ("lightgrid_il", energy.COMPONENTS),
-                                             ("lightgrid_cql", ("cpu", "radio"))])
+                                             ("lightgrid_cql", energy.COMPONENTS)])
 def test_each_component_within_ten_percent_of_the_chip(case, components):
     sim, real = pair(case)
     for c in components:

@@ -116,25 +116,41 @@ def _app_pair(app, motes, seconds, variables=None):
 FULL_POWER = {"BUILDDIR": "build/pa-pow-ff", "CFLAGS": "-DCC1K_DEF_RFPOWER=0xFF"}
 
 
-def _lightgrid_pair(learner, iterations):
+def _lightgrid_pair(learner, iterations, seeds=(1,)):
+    """LightGrid on Setting 2 on both targets, the per-mote mean of each
+    ledger over the five motes and the seeds. A learner that talks on the
+    radio loses different messages on the two (the packet radio's collisions
+    are not the chip's, frame for frame), learns differently and lights
+    different levels in any one run; over seeds the LEDs compare (CQL: 0.76
+    for seed 1 alone, 1.03 over seeds 1-10)."""
+    import concurrent.futures
     from . import experiment, handlers, simrun, testbed
     sim_dir = testbed.build_sim(learner, 2, iterations)
     room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
     charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
     seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
-    sim = testbed.run_sim(sim_dir, 5, seconds, channel="radio", charges=charges)
-    sims = [sim_ledger(fields) for mote, fields in simrun.per_mote(sim["sim"]).items() if mote != 0]
-    run = testbed.run_chip(room_image, mote_image, 5, seconds)
-    chips = [chip_ledger(m) for m in run["chip"]["per_mote"] if m["id"] != 0]
-    return _mean(sims), _mean(chips)
 
+    def sides(seed):
+        sim = testbed.run_sim(sim_dir, 5, seconds, seed=seed, channel="radio", charges=charges)
+        sims = [sim_ledger(fields) for mote, fields in simrun.per_mote(sim["sim"]).items() if mote != 0]
+        run = testbed.run_chip(room_image, mote_image, 5, seconds, seed=seed)
+        chips = [chip_ledger(m) for m in run["chip"]["per_mote"] if m["id"] != 0]
+        return sims, chips
+    # The chip runs are single-threaded processes: two at a time on two cores.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        runs = list(pool.map(sides, seeds))
+    return _mean([l for s, _ in runs for l in s]), _mean([l for _, c in runs for l in c])
+
+
+# CQL's LED energy compares only over seeds (see _lightgrid_pair).
+CQL_SEEDS = tuple(range(1, 11))
 
 CASES = (("blink", lambda: _app_pair("Blink", 1, 10.0)),
          ("serialcounter", lambda: _app_pair("tests/SerialCounter", 1, 10.0)),
          ("radiocounter", lambda: _app_pair("tests/RadioCounter", 2, 10.0)),
          ("radiocounter_pa_pow_ff", lambda: _app_pair("tests/RadioCounter", 2, 10.0, FULL_POWER)),
          ("lightgrid_il", lambda: _lightgrid_pair("il", 100)),
-         ("lightgrid_cql", lambda: _lightgrid_pair("cql", 100)))
+         ("lightgrid_cql", lambda: _lightgrid_pair("cql", 100, seeds=CQL_SEEDS)))
 
 
 def bench(out=print):
@@ -154,7 +170,8 @@ def bench(out=print):
         out("energy_%s_cpu_active_ratio: %.3f" % (name, sim["cpu_active_cycles"] / real["cpu_active_cycles"]))
     out("figures: joules per mote (the mean over the motes; LightGrid: the five motes, not the room node), "
         "packet simulator (its packet radio) against the simulated chip for the same firmware and time; Blink and "
-        "SerialCounter 10 s on one mote, RadioCounter 10 s on two, LightGrid 100 iterations of Setting 2; "
+        "SerialCounter 10 s on one mote, RadioCounter 10 s on two (also at PA_POW 0xFF), LightGrid 100 iterations of "
+        "Setting 2 (CQL: the mean of seeds 1-10); "
         "the simulator charges CPU cycles per handler run from each image's handler table (make mica2 handlers: "
         "Blink and SerialCounter 5 s, RadioCounter 5 s on two motes, LightGrid 30 iterations)")
     # What LightGrid's LED figures rest on: the messages each target delivered.
