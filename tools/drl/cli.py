@@ -165,7 +165,7 @@ def cmd_run(args):
                 for rho in (args.rho if env != "deterministic" else args.rho[:1]):
                     groups.append([experiment.params(a, setting, env, rho, args.iterations, args.seed + k,
                                                      args.channel, args.loss, energy=not args.no_energy,
-                                                     auth=not args.no_auth)
+                                                     auth=not args.no_auth, adversary=args.adversary)
                                     for k in range(args.runs)])
     runs = [p for g in groups for p in g]
     try:
@@ -215,6 +215,10 @@ def print_summary(s, out):
     print("mean global reward: %.1f per iteration; cells lit once %.0f%%, over-lit %.0f%%, dark %.0f%%"
           % (s["mean_global_reward"], 100 * cells["lit_once"], 100 * cells["overlit"], 100 * cells["dark"]))
     print("messages per iteration: %.2f" % s["messages_per_iteration"])
+    if s.get("adversary"):
+        print("adversary %s: %.0f frames sent, %.0f accepted by the motes (%s)"
+              % (s["adversary"], s["adversary_sent"], s["adversary_accepted"],
+                 "messages authenticated" if s.get("auth", True) else "no authentication"))
     parts = s["energy_joules_parts"]
     if s["energy_joules_total"] is not None:
         print("energy of the motes over the run: %.1f J (CPU %.1f, radio %.1f, LEDs %.1f)"
@@ -423,6 +427,10 @@ def parser():
     r.add_argument("--no-energy", action="store_true",
                    help="do not build and measure the Mica2 image's handler table (make mica2 handlers); "
                         "CPU and total energy are then unknown (null)")
+    r.add_argument("--adversary", metavar="ATTACK[:NAME=VALUE,...]",
+                   help="a rogue radio attacks the motes' messages: forge[:value=V,types=T+T] (spoofed value and "
+                        "reward messages), replay[:delay=S] (genuine frames sent again S s later, default 1), "
+                        "jam[:share=P] (10 ms noise bursts in a share P of the time, default 0.1)")
     r.add_argument("--no-auth", action="store_true",
                    help="motes whose radio does not authenticate (AUTH=0 builds); by default every "
                         "neighbour and room message carries a counter and a Chaskey-12 tag")

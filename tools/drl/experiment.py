@@ -148,8 +148,10 @@ def case_name(p):
     rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
     loss = "-loss%g" % p["loss"] if p.get("loss") else ""
     auth = "" if p.get("auth", True) else "-noauth"
-    return "%s-%s-%s%s-%s%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
-                                  p["channel"], loss, auth)
+    adversary = "-adv-" + p["adversary"].replace(":", "-").replace(",", "-").replace("=", "")\
+        .replace("+", "-") if p.get("adversary") else ""
+    return "%s-%s-%s%s-%s%s%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
+                                    p["channel"], loss, auth, adversary)
 
 
 def run_name(p):
@@ -157,11 +159,13 @@ def run_name(p):
 
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
-           channel="ideal", loss=0.0, energy=False, auth=True):
+           channel="ideal", loss=0.0, energy=False, auth=True, adversary=None):
     """A run's parameters. With energy, the CPU's energy is charged from the
     Mica2 image's handler table (built and measured first if need be);
     without, CPU and total energy are None: unknown, not estimated. With
-    auth (the default), the motes' radio authenticates every message."""
+    auth (the default), the motes' radio authenticates every message. An
+    adversary ("forge", "replay" or "jam", with :name=value,... parameters:
+    tossim/core/sim_adversary.h) adds a rogue radio to the simulation."""
     if environment not in ENVIRONMENTS:
         raise ExperimentError("environment '%s' is not one of %s" % (environment, ", ".join(ENVIRONMENTS)))
     if channel not in CHANNELS:
@@ -170,7 +174,7 @@ def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=
         raise ExperimentError("link loss needs the packet-level radio (--channel radio)")
     return {"algorithm": algorithm, "setting": str(setting), "environment": environment,
             "rho": float(rho), "iterations": int(iterations), "seed": int(seed), "channel": channel,
-            "loss": float(loss), "energy": bool(energy), "auth": bool(auth)}
+            "loss": float(loss), "energy": bool(energy), "auth": bool(auth), "adversary": adversary or None}
 
 
 def run(p, snapshots=()):
@@ -183,7 +187,7 @@ def run(p, snapshots=()):
         res = simrun.batch(sim_dir, charges=charges, setting=setting_file(p["setting"]), environment=p["environment"],
                            rho=p["rho"], iterations=p["iterations"], seed=p["seed"],
                            channel=p["channel"], loss=p.get("loss") or None,
-                           boot_spread=BOOT_SPREAD, window=WINDOW,
+                           boot_spread=BOOT_SPREAD, window=WINDOW, adversary=p.get("adversary"),
                            serial_dir=tmp, per_mote=True,
                            snapshot=",".join(str(t) for t in snapshots) or None)
         motes = len(res.get("room mote", []))
@@ -268,6 +272,16 @@ def result_of(p, res, streams, status_cls, traffic_cls):
         "snapshots": [snapshot(t, v) for t, v in res.get("snapshot", [])],
         "motes": per_mote,
     })
+    if p.get("adversary"):
+        # What passed the motes' link layer: the rogue's frames their AM layer
+        # took, less those authentication refused (all refusals are the
+        # rogue's: genuine traffic is never refused).
+        refused = sum((m["final_report"] or {}).get("auth_forged", 0) + (m["final_report"] or {}).get(
+            "auth_replayed", 0) for m in per_mote)
+        out["adversary_sent"] = int(res["adversary_sent"])
+        out["adversary_taken"] = int(res["adversary_taken"])
+        out["adversary_refused"] = refused
+        out["adversary_accepted"] = max(0, int(res["adversary_taken"]) - refused)
     for w in out["windows"]:
         w["mean_global_reward"] = float(w["mean_global_reward"])
         w["greedy_optimal"] = float(w["greedy_optimal"])
@@ -322,6 +336,10 @@ def summarize(results, optimal):
         "energy_joules_parts": {part: _mean_or_none(r["energy_joules"][part] for r in results)
                                 for part in ("cpu", "radio", "led")},
         "cpu_energy": first.get("cpu_energy"),
+        "auth": first.get("auth", True),
+        "adversary": first.get("adversary"),
+        "adversary_sent": _mean_or_none(r.get("adversary_sent") for r in results),
+        "adversary_accepted": _mean_or_none(r.get("adversary_accepted") for r in results),
         "mean_global_reward": statistics.mean(r["mean_global_reward"] for r in results),
         "greedy_optimal_fraction": statistics.mean(r["greedy_optimal_fraction"] for r in results),
         "cells": {k: statistics.mean(r["cells"][k] for r in results) for k in ("dark", "lit_once", "overlit")},

@@ -27,6 +27,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "sim_adversary.h"
 #include "sim_core.h"
 #include "sim_energy.h"
 #include "sim_radio.h"
@@ -39,6 +40,7 @@ typedef struct {
   unsigned long long seed;
   int ideal;
   const char *topology;
+  const char *adversary;
   double loss;
   double boot_spread;
   const char *serial_dir;
@@ -106,12 +108,15 @@ static void help(void)
   puts("usage: simapp [--motes N] [--seconds S] [--seed N] [--channel radio|ideal]\n"
        "              [--topology FILE] [--loss P] [--boot-spread S] [--serial-dir DIR]\n"
        "              [--trace FILE] [--per-mote] [--scenario FILE] [--charges FILE]\n"
+       "              [--adversary forge|replay|jam[:name=value,...]]\n"
        "              [--setting FILE [--environment deterministic|partial|full] [--rho R]\n"
        "               [--iterations N] [--window N] [--snapshot I,J,...]]\n"
        "Runs one scenario of this application in the simulator and prints `name: value` lines.\n"
        "With --setting, the simulator's room model plays a light-grid experiment.\n"
        "--charges FILE: the CPU cycles per handler run measured on the Mica2 (make mica2 handlers);\n"
-       "without it the CPU's energy is unknown (nan).");
+       "without it the CPU's energy is unknown (nan).\n"
+       "--adversary: a rogue radio after the motes (tossim/core/sim_adversary.h): forge[:value=V,types=T+T],\n"
+       "replay[:delay=S], jam[:share=P].");
 }
 
 static char *dup_str(const char *s)
@@ -200,6 +205,8 @@ static void parse(options_t *o, int argc, char **argv, int from_file)
       o->ideal = strcmp(v, "ideal") == 0;
     } else if (strcmp(a, "--topology") == 0)
       o->topology = v;
+    else if (strcmp(a, "--adversary") == 0)
+      o->adversary = v;
     else if (strcmp(a, "--loss") == 0)
       o->loss = parse_number(a, v, 0, 1);
     else if (strcmp(a, "--boot-spread") == 0)
@@ -313,8 +320,11 @@ int main(int argc, char **argv)
     usage_error("%s needs --setting", o.snapshots ? "--snapshot" : "--window");
   }
 
-  if (sim_init((int)o.motes)) {
-    fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+  /* A rogue node is one radio more, after the motes, that no firmware drives. */
+  int rogue = o.adversary ? (int)o.motes : -1;
+  if ((rogue >= 0 && o.motes >= sim_app_max_motes()) || sim_init((int)o.motes + (rogue >= 0))) {
+    fprintf(stderr, "simapp: error: %s\n", rogue >= 0 && o.motes >= sim_app_max_motes()
+            ? "no room for the adversary's radio: the program was compiled for fewer motes" : sim_last_error());
     return 2;
   }
   sim_seed(o.seed);
@@ -360,6 +370,14 @@ int main(int argc, char **argv)
         if (s != d)
           sim_radio_add(s, d, 0.0);
   }
+  if (rogue >= 0) {
+    for (int d = 0; d < o.motes; d++)
+      sim_radio_add(rogue, d, 0.0);
+    if (sim_adversary_configure(o.adversary, rogue, o.seed)) {
+      fprintf(stderr, "simapp: error: %s\n", sim_last_error());
+      return 2;
+    }
+  }
   if (o.loss > 0)
     for (int s = 0; s < o.motes; s++)
       for (int d = 0; d < o.motes; d++)
@@ -398,13 +416,13 @@ int main(int argc, char **argv)
              "energy_j %.6f cpu_j %.6f radio_j %.6f led_j %.6f "
              "cpu_active_s %.6f cpu_sleep_s %.6f radio_tx_s %.6f radio_rx_s %.6f radio_off_s %.6f "
              "radio_crystal_s %.6f radio_bias_s %.6f radio_tx_ma %.2f uart_tx_s %.6f "
-             "cpu_cycles %.0f uncharged_runs %llu\n", m,
+             "cpu_cycles %.0f uncharged_runs %llu rx_rogue %llu\n", m,
              (unsigned long long)s.tx_packets, (unsigned long long)s.rx_packets,
              (unsigned long long)s.rx_collided, (unsigned long long)s.rx_lost,
              (unsigned long long)s.rx_missed, (unsigned long long)s.tx_bytes, e.total_j, e.cpu_j,
              e.radio_j, e.led_j, e.cpu_active_s, e.cpu_sleep_s, e.radio_tx_s, e.radio_rx_s,
              e.radio_off_s, e.radio_crystal_s, e.radio_bias_s, e.radio_tx_ma, e.uart_tx_s,
-             e.cpu_cycles, (unsigned long long)e.uncharged_runs);
+             e.cpu_cycles, (unsigned long long)e.uncharged_runs, (unsigned long long)s.rx_rogue);
     if (o.serial_dir) {
       char path[4096];
       size_t len;
@@ -422,6 +440,17 @@ int main(int argc, char **argv)
 
   printf("motes: %ld\n", o.motes);
   printf("seed: %llu\n", o.seed);
+  if (rogue >= 0) {
+    uint64_t heard = 0;
+    for (int m = 0; m < o.motes; m++) {
+      sim_radio_stats_t s;
+      sim_radio_stats(m, &s);
+      heard += s.rx_rogue;
+    }
+    printf("adversary: %s\n", o.adversary);
+    printf("adversary_sent: %llu\n", (unsigned long long)sim_adversary_sent());
+    printf("adversary_taken: %llu\n", (unsigned long long)heard);
+  }
   printf("channel: %s\n", o.ideal ? "ideal" : "radio");
   printf("sim_seconds: %.6f\n", sim_time_seconds());
   printf("events: %llu\n", (unsigned long long)events);

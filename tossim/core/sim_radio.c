@@ -62,6 +62,9 @@ static tx_t *free_tx;
 static delivery_t *free_deliveries;
 static sim_radio_receive_fn on_receive;
 static sim_radio_send_done_fn on_send_done;
+static sim_radio_monitor_fn on_air_monitor;
+static int rogue = -1;            /* the radio no firmware drives, or -1 */
+static int delivering_rogue;      /* the frame being delivered is the rogue's */
 
 static void mac_handle(sim_event_t *e);
 static void tx_end_handle(sim_event_t *e);
@@ -80,6 +83,8 @@ int sim_radio_init(int motes)
   for (int i = 0; i < motes; i++)
     sim_event_init(&radios[i].mac_event, SIM_EV_RADIO_MAC, mac_handle);
   ideal = 0;
+  on_air_monitor = NULL;
+  rogue = -1;
   return 0;
 }
 
@@ -327,7 +332,9 @@ static void delivery_handle(sim_event_t *e)
   tx_t *t = d->tx;
   if (sim_mote_is_on(e->mote) && radios[e->mote].listening && on_receive) {
     sim_energy_event(e->mote, SIM_EV_RADIO_RX);
+    delivering_rogue = t->src == rogue;
     on_receive(t->frame, t->len, d->strength);
+    delivering_rogue = 0;
   }
   tx_release(t);
   d->next_free = free_deliveries;
@@ -413,6 +420,9 @@ static void tx_end_handle(sim_event_t *e)
   int src = t->src;
   radio_t *s = &radios[src];
 
+  if (on_air_monitor)
+    on_air_monitor(src, t->frame, t->len, t->dest);
+
   for (int i = 0; i < t->n_heard; i++) {
     const hearer_t *h = &t->heard[i];
     radio_t *r = &radios[h->dst];
@@ -454,10 +464,34 @@ static void tx_end_handle(sim_event_t *e)
   energy_state(src);
   int acked = t->acked;
   tx_release(t);
-  if (sim_mote_is_on(src) && on_send_done) {
+  if (src != rogue && sim_mote_is_on(src) && on_send_done) {
     sim_current_node = (uint16_t)src;
     on_send_done(0, acked);
   }
+}
+
+void sim_radio_set_monitor(sim_radio_monitor_fn fn) { on_air_monitor = fn; }
+
+void sim_radio_set_rogue(int radio) { rogue = radio; }
+
+void sim_radio_taken(void)
+{
+  if (delivering_rogue)
+    radios[sim_current_node].stats.rx_rogue++;
+}
+
+int sim_radio_inject(const uint8_t *frame, uint8_t len, uint16_t dest)
+{
+  if (rogue < 0 || rogue >= n_radios || radios[rogue].pending)
+    return -1;
+  tx_t *t = tx_alloc();
+  t->src = (uint16_t)rogue;
+  t->dest = dest;
+  t->len = len;
+  memcpy(t->frame, frame, len);
+  radios[rogue].pending = t;
+  start_tx(rogue);
+  return 0;
 }
 
 static void mac_handle(sim_event_t *e)

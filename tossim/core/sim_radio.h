@@ -55,6 +55,7 @@ typedef struct {
   uint64_t rx_missed;     /* arrived while transmitting or already receiving */
   uint64_t congestion_backoffs;   /* times its CSMA waited for a busy channel */
   uint64_t acked;
+  uint64_t rx_rogue;      /* frames from the rogue radio (sim_radio_set_rogue) its AM layer took */
 } sim_radio_stats_t;
 
 /* The nesC radio driver registers these; they run in the mote's context. */
@@ -91,6 +92,23 @@ int sim_radio_busy(void);
  * on again, its radio is as it was. */
 void sim_radio_mote_off(int mote);
 void sim_radio_mote_on(int mote);
+
+/* For a rogue node (sim_adversary.h). The monitor sees every frame that
+ * leaves the air, whoever sent it and whoever heard it: (sender's radio,
+ * header and payload, length, destination). */
+typedef void (*sim_radio_monitor_fn)(int src, const uint8_t *frame, uint8_t len, uint16_t dest);
+void sim_radio_set_monitor(sim_radio_monitor_fn fn);
+/* A radio no firmware drives: its frames go on the air at once, with no
+ * backoff or clear-channel reading, and no send-done follows. Receivers
+ * count what they take from it in rx_rogue. */
+void sim_radio_set_rogue(int radio);
+/* Puts a frame (header and payload, as on the air) on the air from the
+ * rogue radio now; -1 if it is still sending the last one. */
+int sim_radio_inject(const uint8_t *frame, uint8_t len, uint16_t dest);
+/* Called by the receiving mote's AM layer for a frame it takes (a
+ * well-formed frame for it or to snoop): counted in rx_rogue if the
+ * rogue sent it. */
+void sim_radio_taken(void);
 
 sim_time_t sim_radio_airtime(uint8_t frame_len, int unicast);
 void sim_radio_stats(int mote, sim_radio_stats_t *out);

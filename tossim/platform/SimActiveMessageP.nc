@@ -51,6 +51,7 @@ implementation {
     payloadLen = len - sizeof(tossim_header_t);
     if (payloadLen > TOSH_DATA_LENGTH || ((const tossim_header_t*)frame)->length != payloadLen)
       return;   /* a CC1000 receiver drops a length above the MTU */
+    sim_radio_taken();
     memcpy(hdr, frame, len);
     getMetadata(msg)->strength = strength;
     getMetadata(msg)->ack = 0;

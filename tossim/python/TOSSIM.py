@@ -46,7 +46,7 @@ class _EnergyReport(ctypes.Structure):
 class _RadioStats(ctypes.Structure):
     _fields_ = [(name, ctypes.c_uint64) for name in (
         "tx_packets", "tx_bytes", "rx_packets", "rx_bytes", "rx_collided", "rx_lost",
-        "rx_missed", "congestion_backoffs", "acked")]
+        "rx_missed", "congestion_backoffs", "acked", "rx_rogue")]
 
 
 class _RoomStats(ctypes.Structure):

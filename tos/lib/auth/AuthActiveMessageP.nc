@@ -139,7 +139,9 @@ implementation {
       forgedCount++;
       return -1;
     }
-    if (counter <= lastFrom[src]) {
+    /* A frame in this mote's own name can only be one of its own, sent
+     * again by someone else. */
+    if (counter <= lastFrom[src] || src == call AMPacket.address()) {
       replayedCount++;
       return -1;
     }
