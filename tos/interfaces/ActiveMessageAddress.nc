@@ -1,7 +1,8 @@
+/* The mote's AM address and group, with TinyOS 2.1.2's signature: one
+ * command sets both (group first), and changed follows every setting. */
 interface ActiveMessageAddress {
   async command am_addr_t amAddress();
-  async command void setAmAddress(am_addr_t a);
   async command am_group_t amGroup();
-  async command void setAmGroup(am_group_t group);
+  async command void setAddress(am_group_t group, am_addr_t addr);
   async event void changed();
 }

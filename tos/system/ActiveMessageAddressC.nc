@@ -1,5 +1,7 @@
 /* The mote's AM address and group. `addr` is an initialised global so that the
- * install step can patch it in the image (tos-set-symbols convention). */
+ * install step can patch it in the image (tos-set-symbols convention). The
+ * bare amAddress/setAmAddress commands are kept beside the interface, as in
+ * TinyOS 2.1.2, for components that only need the address. */
 module ActiveMessageAddressC @safe() {
   provides interface ActiveMessageAddress;
   provides async command am_addr_t amAddress();
@@ -10,10 +12,12 @@ implementation {
   am_group_t group = TOS_AM_GROUP;
 
   async command am_addr_t ActiveMessageAddress.amAddress() { return call amAddress(); }
-  async command void ActiveMessageAddress.setAmAddress(am_addr_t a) { call setAmAddress(a); }
   async command am_group_t ActiveMessageAddress.amGroup() { atomic return group; }
-  async command void ActiveMessageAddress.setAmGroup(am_group_t g) {
-    atomic group = g;
+  async command void ActiveMessageAddress.setAddress(am_group_t g, am_addr_t a) {
+    atomic {
+      group = g;
+      addr = a;
+    }
     signal ActiveMessageAddress.changed();
   }
 

@@ -12,11 +12,12 @@ implementation {
   am_group_t group;
 
   async command am_addr_t ActiveMessageAddress.amAddress() { return call amAddress(); }
-  async command void ActiveMessageAddress.setAmAddress(am_addr_t a) { call setAmAddress(a); }
   async command am_group_t ActiveMessageAddress.amGroup() { return groupSet ? group : TOS_AM_GROUP; }
-  async command void ActiveMessageAddress.setAmGroup(am_group_t g) {
+  async command void ActiveMessageAddress.setAddress(am_group_t g, am_addr_t a) {
     group = g;
     groupSet = TRUE;
+    addr = a;
+    addrSet = TRUE;
     signal ActiveMessageAddress.changed();
   }
 
