@@ -53,7 +53,9 @@ def test_dump_decodes_a_simulated_capture(sim_app, tmp_path):
     assert done.returncode == 0, done.stderr
     records = json.loads(done.stdout)
     assert len(records) == 4                       # a report every 10 s
-    assert all(r["node"] == 1 and r["src"] == 1 and r["am_type"] == 7 for r in records)
+    # The mote is the capture's (mote-1.bin) and the report's own node field;
+    # the frame's source is left as the app's buffer holds it (TinyOS 2.1.2).
+    assert all(r["node"] == 1 and r["src"] == 0 and r["am_type"] == 7 for r in records)
     assert [r["sent"] for r in records] == sorted(r["sent"] for r in records)
 
 

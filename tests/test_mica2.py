@@ -126,7 +126,7 @@ def test_serial_counter_frames_count_up(counter_run):
     counters = []
     for _, msg in frames:
         assert msg["dest"] == 0xFFFF
-        assert msg["src"] == 1           # TOS_AM_ADDRESS, not patched
+        assert msg["src"] == 1           # TOS_AM_ADDRESS, not patched, set by the app
         assert msg["group"] == 0x22
         assert msg["type"] == AM_SERIAL_COUNTER_MSG
         assert msg["length"] == 2
@@ -228,7 +228,9 @@ def test_serial_receive_ack_and_echo(harness, tmp_path):
     assert out.startswith(bytes.fromhex("7e43053a087e"))
     echoes = m2.decode_stream(result.uart[6:])
     assert [msg["payload"] for _, msg in echoes] == [bytes([1, 2, 0x7E, 0x7D]), b"\x0b"]
-    assert all(msg["src"] == 1 and msg["type"] == 6 for _, msg in echoes)
+    # Source and group stay as the echo buffer holds them (zero): the serial
+    # stack stamps neither, as in TinyOS 2.1.2.
+    assert all((msg["src"], msg["group"], msg["type"]) == (0, 0, 6) for _, msg in echoes)
 
 
 # --- install -----------------------------------------------------------------------

@@ -29,7 +29,10 @@ def message_class(spec):
 
 def record(frame, cls=None):
     """The record of one data frame; ValueError if it holds no AM packet.
-    A payload of another AM type than cls's is kept raw, as hex."""
+    A payload of another AM type than cls's is kept raw, as hex. "src" and
+    "group" are the header's as the app left them: the serial stack does not
+    stamp them (TinyOS 2.1.2), so the mote a frame came from is the capture's
+    (mote-ID.bin, one port) or a field of the app's payload, not "src"."""
     am = serial.parse_am(frame)
     rec = {"offset": frame.offset, "src": am.src, "dest": am.dest, "group": am.group,
            "am_type": am.type}

@@ -7,6 +7,8 @@ module SerialCounterC @safe() {
     interface Timer<TMilli> as SendTimer;
     interface SplitControl as SerialControl;
     interface AMSend;
+    interface AMPacket;
+    interface ActiveMessageAddress;
   }
 }
 implementation {
@@ -15,6 +17,8 @@ implementation {
   uint16_t counter;    /* the value the next message carries */
 
   event void Boot.booted() {
+    call AMPacket.setSource(&msg, call ActiveMessageAddress.amAddress());
+    call AMPacket.setGroup(&msg, call ActiveMessageAddress.amGroup());
     call SerialControl.start();
   }
 
@@ -48,4 +52,6 @@ implementation {
   event void AMSend.sendDone(message_t* m, error_t err) {
     busy = FALSE;
   }
+
+  async event void ActiveMessageAddress.changed() { }
 }

@@ -3,6 +3,8 @@ module SerialEchoC @safe() {
     interface Boot;
     interface SplitControl as SerialControl;
     interface AMSend as Send;
+    interface AMPacket;
+    interface ActiveMessageAddress;
     interface Receive;
   }
 }
@@ -12,7 +14,11 @@ implementation {
   uint16_t received;
   uint16_t echoed;
 
-  event void Boot.booted() { call SerialControl.start(); }
+  event void Boot.booted() {
+    call AMPacket.setSource(&echo, call ActiveMessageAddress.amAddress());
+    call AMPacket.setGroup(&echo, call ActiveMessageAddress.amGroup());
+    call SerialControl.start();
+  }
   event void SerialControl.startDone(error_t err) { }
   event void SerialControl.stopDone(error_t err) { }
 
@@ -31,4 +37,6 @@ implementation {
     if (err == SUCCESS)
       echoed++;
   }
+
+  async event void ActiveMessageAddress.changed() { }
 }

@@ -23,7 +23,6 @@ implementation {
 
   AM.SerialFrame -> SerialP;
   AM.Packet -> Header;
-  AM.AMPacket -> Header;
   Header.ActiveMessageAddress -> ActiveMessageAddressC;
   SerialP.HdlcStream -> HdlcTranslateP;
   SerialP.UartStream -> PlatformSerialC;

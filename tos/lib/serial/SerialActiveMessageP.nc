@@ -1,10 +1,14 @@
 #include "AMHeader.h"
 #include "Serial.h"
 
-/* Active messages over the serial link (dispatch id 0). Unlike TinyOS 2.1.2,
- * which leaves them as found in the buffer, send stamps the source and group,
- * so a capture names the mote that wrote it. Every received frame is for this
- * mote (no address filtering on the serial link); acks are not offered. */
+/* Active messages over the serial link (dispatch id 0). As in TinyOS 2.1.2,
+ * send writes only the destination, type and length: the source and group
+ * stay as the message holds them, so a base station can forward a radio
+ * frame to the PC unchanged. An app that wants its own id in a serial
+ * report sets it (AMPacket.setSource) or carries it in the payload; a
+ * capture file (mote-ID.bin) names the mote it came from. Every received
+ * frame is for this mote (no address filtering on the serial link); acks
+ * are not offered. */
 module SerialActiveMessageP @safe() {
   provides {
     interface AMSend[am_id_t id];
@@ -14,7 +18,6 @@ module SerialActiveMessageP @safe() {
   uses {
     interface SerialFrame;
     interface Packet;
-    interface AMPacket;
   }
 }
 implementation {
@@ -37,9 +40,7 @@ implementation {
     if (len > call Packet.maxPayloadLength())
       return ESIZE;
     hdr->dest = dest;
-    hdr->src = call AMPacket.address();
     hdr->length = len;
-    hdr->group = call AMPacket.localGroup();
     hdr->type = id;
     err = call SerialFrame.send(TOS_SERIAL_ACTIVE_MESSAGE_ID, (uint8_t*)hdr,
                                 sizeof(serial_header_t) + len);
