@@ -5,7 +5,11 @@
  * (DrlProblem.h, provided by the application), its own constants
  * (LearnerConfig.h, in the learner's directory, found through the include
  * path that DRL=<name> selects) and the defaults of the learning parameters,
- * each one overridable at build time (make sim DRL=il CFLAGS=-DDRL_ALPHA_SHIFT=4). */
+ * each one overridable at build time (make sim DRL=il CFLAGS=-DDRL_ALPHA_SHIFT=4).
+ * Both headers are found the way a TinyOS library's are: the application's
+ * Makefile puts their directories on the path with CFLAGS += -I...
+ * (apps/LightGrid/LightGrid.mk adds apps/LightGrid, lib/drl and lib/drl/$(DRL)
+ * for LightGrid, RoomNode and TestLearnerReplay); the make rules add none. */
 
 #include "FixedPoint.h"
 #include "Schedule.h"
