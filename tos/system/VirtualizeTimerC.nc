@@ -19,11 +19,18 @@ implementation {
 
   task void updateFromTimer();
 
+  /* `now` is read once, before the handlers run. A timer a handler starts
+   * takes its t0 from the clock then, which may be past `now` if the
+   * handlers before it took a tick or more: now - t0 is then "negative",
+   * and unsigned it would read as long expired and fire the timer at once.
+   * (A room node whose beacon handler tags a frame, 0.7 ms, had its act
+   * window close as soon as it opened.) */
   void fireTimers(uint32_t now) {
     uint8_t num;
     for (num = 0; num < NUM_TIMERS; num++) {
       timer_t* timer = &m_timers[num];
-      if (timer->isrunning && now - timer->t0 >= timer->dt) {
+      uint32_t elapsed = now - timer->t0;
+      if (timer->isrunning && (int32_t)elapsed >= 0 && elapsed >= timer->dt) {
         if (timer->isoneshot)
           timer->isrunning = FALSE;
         else

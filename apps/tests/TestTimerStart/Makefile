@@ -1,0 +1,2 @@
+COMPONENT=TestTimerStartAppC
+include ../../../support/make/Makerules
