@@ -249,9 +249,9 @@ def test_chip_run_names_the_bad_symbol(counter):
 # --- the light grid: a mote booted late, another rebooted -------------------------
 
 ITERATIONS = 150
-PERIOD_S = 500 / 1024           # LIGHTGRID_PERIOD_MS for IL over the radio, in binary ms
+PERIOD_S = 650 / 1024           # LIGHTGRID_PERIOD_MS for IL over the authenticated radio, in binary ms
 LATE, LATE_AT = 3, 2.0          # mote 3 boots at 2 s: the first beacons are before
-REBOOTED, REBOOT_AT = 4, 37.7   # mote 4 is reset near the 75th iteration's beacon
+REBOOTED, REBOOT_AT = 4, 48.7   # mote 4 is reset near the 75th iteration's beacon
 AM_BEACON, AM_ACT = 0x58, 0x59  # RoomProtocol.h
 ROOM_RETRY = 2
 ACT_WINDOW_S = 230 / 1024       # ROOM_ACT_WINDOW_MS: the room evaluates by then
@@ -299,7 +299,8 @@ def lightgrid_boot_s(tmp_path_factory):
 def lightgrid(tmp_path_factory):
     room_image, mote_image = testbed.build_mica2("il", 2, ITERATIONS)
     trace = tmp_path_factory.mktemp("lightgrid") / "spi.txt"
-    seconds = 1.0 + 0.5 * (ITERATIONS + 4)
+    assert testbed.period_ms("il", 2) / 1024 == PERIOD_S
+    seconds = 1.0 + PERIOD_S * (ITERATIONS + 4)
     run = testbed.run_chip(room_image, mote_image, 5, seconds, boot={LATE: LATE_AT},
                            reboot=[(REBOOTED, REBOOT_AT)], spi_trace=str(trace),
                            dump={m: [QTABLE] for m in range(1, 6)})

@@ -13,14 +13,15 @@ from test_learners import documented, kind_names
 ITERATIONS = 120
 MOTES = 5
 # The period each learner's build uses over the radio (LightGridPeriod.h):
-# its own need plus the room's 250 ms.
-PERIOD_S = {"il": 0.5, "dvf": 0.5, "optdrl": 0.5, "cql": 1.1}
+# its own need plus the room's 400 ms with authentication, in binary ms.
+PERIOD_S = {"il": 650 / 1024, "dvf": 650 / 1024, "optdrl": 650 / 1024, "cql": 1250 / 1024}
 
 
 @pytest.fixture(scope="module", params=["il", "dvf", "optdrl", "cql"])
 def testbed_run(request):
     learner = request.param
     room_image, mote_image = testbed.build_mica2(learner, 2, ITERATIONS)
+    assert testbed.period_ms(learner, 2) / 1024 == PERIOD_S[learner]
     seconds = 1.0 + PERIOD_S[learner] * (ITERATIONS + 4)
     run = testbed.run_chip(room_image, mote_image, MOTES, seconds)
     return learner, mote_image, run

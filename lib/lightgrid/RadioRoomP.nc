@@ -162,7 +162,9 @@ implementation {
       counts[ROOM_KIND_OUTCOME].late++;
       return msg;
     }
-    if (answered) {
+    if (evaluated) {
+      /* Also when it did not answer this mote (its act never reached the
+       * room): a repeat for another mote's ask is still the same outcome. */
       counts[ROOM_KIND_OUTCOME].duplicate++;
       return msg;
     }

@@ -43,9 +43,16 @@
 #define ROOM_ALL_MOTES ((uint8_t)((1U << ROOM_MOTES) - 1))
 
 /* An act (30 bytes on the air) and its acknowledgement, with a short backoff:
- * 25 ms on a 19.2 kbit/s CC1000. */
+ * 25 ms on a 19.2 kbit/s CC1000. Authenticated (tos/lib/auth), the act is 8
+ * bytes longer and both ends spend about 0.9 ms on its tag: 30 ms (with 25,
+ * acts ran into the next slot: 3-18 lost answers in 600 on the chip network,
+ * bench testbed). */
 #ifndef ROOM_ACT_SLOT_MS
+#ifdef AM_AUTH
+#define ROOM_ACT_SLOT_MS 30
+#else
 #define ROOM_ACT_SLOT_MS 25
+#endif
 #endif
 #if ROOM_MOTES * ROOM_ACT_SLOT_MS + 40 > ROOM_ACT_WINDOW_MS
 #error "the motes' act slots do not fit the room's act window: raise ROOM_ACT_WINDOW_MS"

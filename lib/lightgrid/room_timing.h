@@ -33,9 +33,17 @@
 #endif
 /* What the radio exchange with a room node adds to an iteration: beacon,
  * five acts with their acknowledgements, and the outcome, on a 19.2 kbit/s
- * CC1000 with CSMA backoffs. */
+ * CC1000 with CSMA backoffs. Authenticated (tos/lib/auth), every frame is 8
+ * bytes longer and tagged and checked (0.9 ms at each end), the act slots
+ * are longer, and the learners' exchanges after the outcome take longer
+ * too: on the chip network the longest iteration of the learners with one
+ * message per iteration went from 340-400 ms to 550-600 ms. */
 #ifndef ROOM_RADIO_MS
+#ifdef AM_AUTH
+#define ROOM_RADIO_MS 400
+#else
 #define ROOM_RADIO_MS 250
+#endif
 #endif
 
 #endif

@@ -145,19 +145,19 @@ def run_sim(sim_dir, motes, seconds, seed=1, boot_spread=0.05, channel="ideal", 
     return out
 
 
-def period_ms(learner, setting):
+def period_ms(learner, setting, auth=True):
     """LIGHTGRID_PERIOD_MS of a Mica2 testbed build (binary ms), as the
     preprocessor works it out from LightGridPeriod.h and the learner's
-    LearnerConfig.h."""
-    gen = os.path.join(experiment.APP_DIR, "build", "%s-%s-node" % (learner, experiment.setting_label(str(setting))),
-                       "gen")
+    LearnerConfig.h (authenticated radios need a longer period)."""
+    gen = os.path.join(experiment.APP_DIR, "build", "%s-%s-node%s" % (
+        learner, experiment.setting_label(str(setting)), "" if auth else "-noauth"), "gen")
     if not os.path.isdir(gen):
         raise TestbedError("no generated headers in %s: build the mote image first" % gen)
     inc = [os.path.join(paths.ROOT, "lib", "drl", learner), os.path.join(paths.ROOT, "lib", "drl"),
            os.path.join(paths.ROOT, "lib", "drl", "ve"), os.path.join(paths.ROOT, "lib", "lightgrid"),
            experiment.APP_DIR, gen]
-    cmd = ["avr-gcc", "-mmcu=atmega128", "-E", "-P", "-x", "c", "-DLIGHTGRID_RADIO_ROOM",
-           "-include", "LightGridPeriod.h"] + ["-I" + d for d in inc] + ["-"]
+    cmd = ["avr-gcc", "-mmcu=atmega128", "-E", "-P", "-x", "c", "-DLIGHTGRID_RADIO_ROOM"] + \
+        (["-DAM_AUTH"] if auth else []) + ["-include", "LightGridPeriod.h"] + ["-I" + d for d in inc] + ["-"]
     done = subprocess.run(cmd, input="lightgrid_period = LIGHTGRID_PERIOD_MS;\n", capture_output=True, text=True)
     line = [l for l in done.stdout.splitlines() if l.startswith("lightgrid_period =")]
     if done.returncode != 0 or not line:
