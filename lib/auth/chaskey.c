@@ -63,49 +63,30 @@ static void absorb(uint32_t v[4], const uint8_t block[16])
     v[i] ^= load32(block + 4 * i);
 }
 
-/* Feeds a message given in up to two pieces, block by block: every block
- * but the last is absorbed and permuted; the last, padded with 0x01 and
- * zeros when short, is whitened with k1 (whole) or k2 (padded) before and
- * after the final permutation. */
-static void mac(const auth_chaskey_key_t *key, const uint8_t *a, uint16_t alen, const uint8_t *b, uint16_t blen,
-                uint8_t *tag, uint8_t taglen)
+/* Goes on from state v with the rest of a message, m (len bytes, at least
+ * one unless the whole message is empty): every block but the last is
+ * absorbed and permuted; the last, padded with 0x01 and zeros when short,
+ * is whitened with k1 (whole) or k2 (padded) before and after the final
+ * permutation. */
+static void finish(const auth_chaskey_key_t *key, uint32_t v[4], const uint8_t *m, uint16_t len,
+                   uint8_t *tag, uint8_t taglen)
 {
-  uint32_t v[4];
-  uint8_t block[16], fill = 0, i;
+  uint8_t block[16], i;
   const uint32_t *l;
-  uint16_t left = alen + blen;
-  memcpy(v, key->k, sizeof v);
-  while (left > 16) {
-    /* gather the next 16 bytes from a, then b */
-    for (fill = 0; fill < 16; fill++) {
-      if (alen) {
-        block[fill] = *a++;
-        alen--;
-      } else {
-        block[fill] = *b++;
-        blen--;
-      }
-    }
-    absorb(v, block);
+  while (len > 16) {
+    absorb(v, m);
     permute(v);
-    left -= 16;
+    m += 16;
+    len -= 16;
   }
-  for (fill = 0; fill < left; fill++) {
-    if (alen) {
-      block[fill] = *a++;
-      alen--;
-    } else {
-      block[fill] = *b++;
-      blen--;
-    }
-  }
-  if (left == 16) {
+  if (len == 16) {
     l = key->k1;
+    memcpy(block, m, 16);
   } else {
     l = key->k2;
-    block[fill++] = 0x01;
-    while (fill < 16)
-      block[fill++] = 0;
+    memcpy(block, m, len);
+    block[len] = 0x01;
+    memset(block + len + 1, 0, 15 - len);
   }
   absorb(v, block);
   for (i = 0; i < 4; i++)
@@ -120,10 +101,20 @@ static void mac(const auth_chaskey_key_t *key, const uint8_t *a, uint16_t alen, 
 void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
                       uint8_t restlen, uint8_t *tag, uint8_t taglen)
 {
-  mac(key, head, 16, rest, restlen, tag, taglen);
+  uint32_t v[4];
+  memcpy(v, key->k, sizeof v);
+  if (restlen == 0) {
+    finish(key, v, head, 16, tag, taglen);     /* the head is the last block */
+    return;
+  }
+  absorb(v, head);
+  permute(v);
+  finish(key, v, rest, restlen, tag, taglen);
 }
 
 void auth_chaskey(const auth_chaskey_key_t *key, const uint8_t *m, uint16_t len, uint8_t *tag, uint8_t taglen)
 {
-  mac(key, m, len, NULL, 0, tag, taglen);
+  uint32_t v[4];
+  memcpy(v, key->k, sizeof v);
+  finish(key, v, m, len, tag, taglen);
 }

@@ -19,7 +19,7 @@ CANDIDATES = ("CHASKEY", "XTEA", "SIPHASH")
 REPS = 100                              # tags per run (mac_bench.c's REPS)
 # The functions each candidate's code is made of (mac_bench.c inlines
 # XTEA's and SipHash's tag into main, so their main less the empty build's).
-CODE = {"CHASKEY": ("permute", "times_two", "absorb", "mac", "auth_chaskey_init", "auth_chaskey_tag"),
+CODE = {"CHASKEY": ("permute", "times_two", "absorb", "finish", "auth_chaskey_init", "auth_chaskey_tag"),
         "XTEA": ("encipher",), "SIPHASH": ()}
 
 
