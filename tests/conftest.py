@@ -38,3 +38,17 @@ def compile_host_c99(tmp_path, source, include_dir):
     src.write_text(source)
     return run(["gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Wconversion", "-Werror",
                 "-I", include_dir, "-c", str(src), "-o", str(tmp_path / "probe.o")])
+
+
+def one_error_line(done, *words):
+    """A refused command: non-zero exit and one stderr line holding every word; the line."""
+    assert done.returncode != 0
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, done.stderr
+    for w in words:
+        assert w in lines[0], lines[0]
+    return lines[0]
+
+
+def radio_counter_simapp(sim_app):
+    return os.path.join(sim_app("tests/RadioCounter"), "simapp")

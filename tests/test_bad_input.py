@@ -4,20 +4,10 @@ import os
 
 import pytest
 from TOSSIM import SimError, Tossim
-from conftest import ROOT, run
+from conftest import ROOT, one_error_line, radio_counter_simapp, run
 
 
-def simapp(sim_app):
-    return os.path.join(sim_app("tests/RadioCounter"), "simapp")
-
-
-def one_error_line(done, *words):
-    assert done.returncode != 0
-    lines = [line for line in done.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, done.stderr
-    for w in words:
-        assert w in lines[0], lines[0]
-    return lines[0]
+simapp = radio_counter_simapp
 
 
 def test_nonexistent_mote_id(sim_app):

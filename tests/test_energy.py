@@ -109,14 +109,19 @@ def test_a_bad_charge_table_is_refused_naming_the_line(sim_app, tmp_path, lines,
         t.loadCharges(str(tmp_path / "plain.txt"))
 
 
-def test_transmitting_is_charged_at_the_tx_current(sim_app):
-    t = Tossim([], app=sim_app("tests/RadioCounter"), motes=2)
+def two_radio_counters(sim_dir, seconds):
+    """Mote 0's energy after two RadioCounter motes ran on the ideal channel, and the simulation."""
+    t = Tossim([], app=sim_dir, motes=2)
     t.radio().add(0, 1, -50)
     t.radio().setIdeal(True)
     for m in range(2):
         t.getNode(m).bootAtTime(1000 * (m + 1))
-    t.runFor(20)
-    e = t.getNode(0).energy()
+    t.runFor(seconds)
+    return t.getNode(0).energy(), t
+
+
+def test_transmitting_is_charged_at_the_tx_current(sim_app):
+    e, t = two_radio_counters(sim_app("tests/RadioCounter"), 20)
     sent = t.getNode(0).radioStats()["tx_packets"]
     airtime = t.radio().airtime(7 + 2) / t.ticksPerSecond()
     assert e["radio_tx_s"] == pytest.approx(sent * airtime, rel=1e-9)
@@ -161,13 +166,6 @@ def test_an_unbooted_mote_uses_nothing(sim_app):
 def test_a_build_at_another_rf_power_is_charged_at_its_tx_current(tmp_path):
     # CC1K_DEF_RFPOWER=0xFF: full power, 21.48 mA (PowerTOSSIM measured).
     from drl import energy, simrun
-    sim_dir = simrun.build("tests/RadioCounter", energy.FULL_POWER)
-    t = Tossim([], app=sim_dir, motes=2)
-    t.radio().add(0, 1, -50)
-    t.radio().setIdeal(True)
-    for m in range(2):
-        t.getNode(m).bootAtTime(1000 * (m + 1))
-    t.runFor(5)
-    e = t.getNode(0).energy()
+    e, _ = two_radio_counters(simrun.build("tests/RadioCounter", energy.FULL_POWER), 5)
     assert e["radio_tx_s"] > 0 and e["radio_tx_ma"] == 21.48
     assert e["radio_j"] == pytest.approx(radio_joules(e, ma_tx=21.48), rel=1e-12)

@@ -12,23 +12,13 @@ import sys
 import time
 
 import pytest
-from conftest import ROOT, run
+from conftest import ROOT, one_error_line, radio_counter_simapp, run
 
 LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
 SETTING2 = os.path.join(ROOT, "lib", "lightgrid", "settings", "setting2.conf")
 
 
-def simapp(sim_app):
-    return os.path.join(sim_app("tests/RadioCounter"), "simapp")
-
-
-def one_error_line(done, *words):
-    assert done.returncode != 0
-    lines = [line for line in done.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, done.stderr
-    for w in words:
-        assert w in lines[0], lines[0]
-    return lines[0]
+simapp = radio_counter_simapp
 
 
 def test_an_over_long_scenario_line_is_refused_not_split(sim_app, tmp_path):
