@@ -11,6 +11,7 @@ times, so the same run gives the same file, byte for byte."""
 import functools
 import json
 import os
+import re
 import statistics
 import tempfile
 
@@ -148,8 +149,7 @@ def case_name(p):
     rho = "" if p["environment"] == "deterministic" else "-rho%g" % p["rho"]
     loss = "-loss%g" % p["loss"] if p.get("loss") else ""
     auth = "" if p.get("auth", True) else "-noauth"
-    adversary = "-adv-" + p["adversary"].replace(":", "-").replace(",", "-").replace("=", "")\
-        .replace("+", "-") if p.get("adversary") else ""
+    adversary = "-adv-" + re.sub(r"[:,+]", "-", p["adversary"]).replace("=", "") if p.get("adversary") else ""
     return "%s-%s-%s%s-%s%s%s%s" % (p["algorithm"], setting_label(p["setting"]), p["environment"], rho,
                                     p["channel"], loss, auth, adversary)
 

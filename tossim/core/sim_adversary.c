@@ -1,5 +1,4 @@
 #include <errno.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,8 +9,8 @@
 enum { ADV_NONE, ADV_FORGE, ADV_REPLAY, ADV_JAM };
 
 /* The simulated radio's header (tossim/platform/platform_message.h):
- * dest, src (big-endian), length, group, type; then the payload. */
-enum { HDR_DEST = 0, HDR_SRC = 2, HDR_LEN = 4, HDR_GROUP = 5, HDR_TYPE = 6, HDR_BYTES = 7 };
+ * dest and src (2 bytes each), length, group, type; then the payload. */
+enum { HDR_LEN = 4, HDR_TYPE = 6, HDR_BYTES = 7 };
 
 #define JAM_SLOT_TICKS (SIM_TICKS_PER_SEC / 100)    /* 10 ms */
 /* A noise burst: a frame whose length byte disagrees with its size, which
@@ -28,16 +27,25 @@ typedef struct pending_frame {
 
 static int mode = ADV_NONE;
 static int rogue_radio = -1;
-static int32_t forged_value = 1 << 30;
-static uint8_t forged_types[8] = { 0x60, 0x61, 0x62 };
-static int n_forged_types = 3;
-static double replay_delay = 1.0;
-static double jam_share = 0.1;
+static int32_t forged_value;
+static uint8_t forged_types[8];
+static int n_forged_types;
+static double replay_delay;
+static double jam_share;
 static uint64_t rng;
 static uint64_t sent;
 static sim_event_t jam_event;
 
-static const char *const mode_names[] = { "none", "forge", "replay", "jam" };
+/* The parameters an attack has unless its spec says otherwise. */
+static void defaults(void)
+{
+  static const uint8_t scalar_types[] = { 0x60, 0x61, 0x62 };   /* lib/drl's reward, value, delta */
+  forged_value = 1 << 30;
+  memcpy(forged_types, scalar_types, sizeof scalar_types);
+  n_forged_types = (int)sizeof scalar_types;
+  replay_delay = 1.0;
+  jam_share = 0.1;
+}
 
 static uint64_t next_random(void)
 {
@@ -182,6 +190,7 @@ int sim_adversary_configure(const char *spec, int radio, uint64_t seed)
     sim_set_error("adversary '%s': not forge, replay or jam (with :name=value,... parameters)", spec);
     return -1;
   }
+  defaults();
   const char *wrong = colon ? parameters(colon + 1) : NULL;
   if (wrong) {
     sim_set_error("adversary '%s': %s", spec, wrong);
@@ -204,4 +213,3 @@ int sim_adversary_configure(const char *spec, int radio, uint64_t seed)
 }
 
 uint64_t sim_adversary_sent(void) { return sent; }
-const char *sim_adversary_mode(void) { return mode_names[mode]; }

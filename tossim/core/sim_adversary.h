@@ -25,6 +25,5 @@
 int sim_adversary_configure(const char *spec, int radio, uint64_t seed);
 /* Frames the rogue sent. */
 uint64_t sim_adversary_sent(void);
-const char *sim_adversary_mode(void);
 
 #endif
