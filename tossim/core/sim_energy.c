@@ -322,10 +322,11 @@ void sim_energy_report(int mote, sim_energy_report_t *r)
 
   const double v = MICA2_VOLTAGE / 1000.0;   /* mA x V x s -> J */
   r->cpu_j = (r->cpu_active_s * MICA2_MA_CPU_ACTIVE + sleep_j + r->uart_tx_s * MICA2_MA_UART_TX) * v;
-  /* No transmission, no TX current needed: a mote that never set one. */
-  double tx_j = l->radio_ticks[SIM_RADIO_TX] ? l->tx_ma_ticks * tick : 0;
+  /* (TX time is weighted by its current as it is spent: a mote that never
+   * sends needs no TX current, and one that sends without one is NaN.) */
   r->radio_j = (r->radio_off_s * MICA2_MA_RADIO_POWER_DOWN + r->radio_crystal_s * MICA2_MA_RADIO_CRYSTAL +
-                r->radio_bias_s * MICA2_MA_RADIO_BIAS + r->radio_rx_s * MICA2_MA_RADIO_RX + tx_j) * v;
+                r->radio_bias_s * MICA2_MA_RADIO_BIAS + r->radio_rx_s * MICA2_MA_RADIO_RX +
+                l->tx_ma_ticks * tick) * v;
   r->led_j = (r->led_s[0] + r->led_s[1] + r->led_s[2]) * MICA2_MA_LED * v;
   r->total_j = r->cpu_j + r->radio_j + r->led_j;
 }
