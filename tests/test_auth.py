@@ -5,10 +5,10 @@ lives in EEPROM); a mote with another key is refused, by the room and by
 its neighbours."""
 
 import os
-import subprocess
 
 import pytest
 from conftest import ROOT, run
+from mica2_helpers import build_harness, build_mica2, run_firmware
 
 from drl import chip, experiment, simrun, testbed
 
@@ -68,10 +68,8 @@ def test_chaskey12_matches_its_published_vectors_on_the_pc_and_on_the_atmega128(
     done = run(["avr-gcc", "-mmcu=atmega128", "-Os", "-std=gnu99", "-I", AUTH_LIB, str(src),
                 os.path.join(AUTH_LIB, "chaskey.c"), "-o", str(elf)])
     assert done.returncode == 0, done.stderr
-    chip.build()
-    out = run([os.path.join(chip.HARNESS_DIR, "build", "mica2-run"), "--uart", "-", str(elf)]).stdout
-    sent = "".join(line.split()[-1] for line in out.splitlines() if line.startswith("uart:"))
-    check_tags(bytes.fromhex(sent).hex())
+    build_harness()
+    check_tags(bytes(b for _, b in run_firmware(str(elf), 7372800).uart).hex())
 
 
 def lightgrid(learner, auth, iterations=3000):
@@ -105,11 +103,8 @@ def test_on_the_chip_a_rebooted_sender_is_believed_because_its_epoch_outlives_th
     # epoch, which it read from its EEPROM and wrote back plus one, so mote 1
     # takes its frames as before. (With the epoch lost, every frame after the
     # reset would carry a counter below the last one and be refused.)
-    d = simrun.app_dir("tests/RadioCounter")
     flags = "-DAM_AUTH -I%s -I%s" % (os.path.join(ROOT, "tos", "lib", "auth"), AUTH_LIB)
-    done = run(["make", "-s", "mica2", "BUILDDIR=build/auth", "CFLAGS=" + flags], cwd=d)
-    assert done.returncode == 0, done.stderr
-    elf = os.path.join(d, "build", "auth", "mica2", "main.exe")
+    elf = build_mica2("tests/RadioCounter", "build/auth", flags).elf
     got = {}
     for case, reboot in (("steady", None), ("reset", [(0, 5.0)])):
         serial = tmp_path / case
