@@ -6,7 +6,7 @@
  * permutation of four 32-bit words (12 rounds), the last block whitened
  * with a subkey derived from the key. Chosen for the Mica2 over an
  * XTEA CBC-MAC and SipHash-2-4 by cycles measured on the ATmega128
- * (tests/c/avr/mac_bench.c, `make -C tests/c/avr bench`).
+ * (tests/c/avr/mac_bench.c, timed by `scripts/lightgrid bench auth`).
  *
  * Byte order is fixed (words are little-endian in memory), so the PC and
  * the AVR compute the same tag. Plain C: no nesC. */

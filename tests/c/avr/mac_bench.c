@@ -3,7 +3,8 @@
  * none: the loop alone) tags a 16-byte header block and a 24-byte
  * payload REPS times, then halts (sleep with interrupts off), so that
  * mica2-run's cycle count, less the empty build's, is REPS MACs.
- * `make bench` in this directory prints cycles per MAC and code bytes.
+ * `scripts/lightgrid bench auth` (tools/drl/authbench.py) builds each and
+ * prints cycles per MAC and code bytes.
  * Chaskey-12 is lib/auth/chaskey.c itself; the other two are written
  * here only to be measured. */
 #include <avr/interrupt.h>
