@@ -3,15 +3,15 @@
 - The MAC candidates on the ATmega128 (tests/c/avr/mac_bench.c): cycles per
   tag of a 16-byte header block and a 24-byte payload, and code bytes.
 - Per learner, on the six-mote testbed on the chip network (mica2-net):
-  bytes per message, the authentication layer's cycles per iteration and per
-  frame sent or received, and image sizes, with AUTH=1 against AUTH=0.
+  the authentication layer's cycles per mote and iteration, and image sizes
+  and stack bounds with AUTH=1 against AUTH=0; every frame is 8 bytes longer.
 - The energy of an iteration, per mote, in the packet simulator charged
   with each image's handler table."""
 
 import os
 import subprocess
 
-from . import chip, experiment, handlers, paths, simrun, testbed
+from . import chip, experiment, paths, testbed
 
 MAC_BENCH = os.path.join(paths.ROOT, "tests", "c", "avr", "mac_bench.c")
 CHASKEY = os.path.join(paths.ROOT, "lib", "auth", "chaskey.c")
