@@ -1,7 +1,10 @@
 """Where things are in the tree, for tools run from anywhere."""
 
+import fcntl
 import os
 import sys
+import tempfile
+import threading
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 TOOLCHAIN_BIN = os.path.join(ROOT, ".toolchain", "bin")
@@ -19,7 +22,6 @@ def write_atomic(path, data):
     """path holds data (str or bytes), or what it held before if the write
     fails part-way. The temporary file is the writer's own, so two processes
     writing one path never trip over each other's."""
-    import tempfile
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(path) + ".", suffix=".tmp")
     try:
@@ -33,8 +35,6 @@ def write_atomic(path, data):
             pass
         raise
 
-
-import threading
 
 _lock_depth = 0
 _lock_file = None
@@ -55,7 +55,6 @@ class build_lock:
 
     def __enter__(self):
         global _lock_depth, _lock_file
-        import fcntl
         _thread_lock.acquire()
         if _lock_depth == 0 and os.environ.get(_HELD) != "1":
             os.makedirs(BUILD, exist_ok=True)
