@@ -86,3 +86,23 @@ def test_a_table_the_build_does_not_hold_is_an_error_not_zero_bytes(lib_copy):
     learners.all_learners.cache_clear()
     with pytest.raises(learners.LearnerError, match="declares the table QLearnerP.seen, which .* does not hold"):
         memory.learner_ram(sim_dir)
+
+
+EXPLORATION_PRIMITIVES = ("drl_epsilon(", "drl_epsilon_greedy(", "drl_boltzmann_pick(", "drl_uniform_index")
+POLICIES = ("EpsilonGreedyP.nc", "BoltzmannP.nc")
+
+
+def test_every_learner_explores_through_one_action_selection_component():
+    """Exploration is ExplorationC's alone: no learner draws its own
+    exploratory actions or keeps its own epsilon schedule."""
+    inline = []
+    for top, _, files in os.walk(LIB):
+        for f in files:
+            if f.endswith(".nc") and f not in POLICIES:
+                text = open(os.path.join(top, f)).read()
+                inline += [f"{f}: {p}" for p in EXPLORATION_PRIMITIVES if p in text]
+    assert inline == []
+    for name in learners.names():
+        wiring = "".join(open(os.path.join(LIB, name, f)).read()
+                         for f in os.listdir(os.path.join(LIB, name)) if f.endswith(".nc"))
+        assert "ExplorationC(" in wiring or "QLearnerC(" in wiring or "FMQC" in wiring, name

@@ -39,6 +39,12 @@ implementation {
     return drl_boltzmann_pick(&policy, values, n, call Random.rand16());
   }
 
+  /* Boltzmann needs values to weigh: the learners that call this refuse a
+   * Boltzmann build at compile time (an #error on DRL_EXPLORATION). */
+  command uint16_t ActionSelection.explore(uint16_t greedy, uint16_t n) {
+    return greedy;
+  }
+
   command void ActionSelection.step() {
     drl_decay_step(&decay);
     if (++sinceRecompute == RECOMPUTE) {

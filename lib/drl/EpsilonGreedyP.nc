@@ -25,6 +25,13 @@ implementation {
     return drl_epsilon_greedy(values, n, eps, r1, r2, (uint8_t)TOS_NODE_ID);
   }
 
+  command uint16_t ActionSelection.explore(uint16_t greedy, uint16_t n) {
+    uint16_t eps = drl_epsilon(&decay);
+    uint16_t r1 = call Random.rand16();
+    uint16_t r2 = call Random.rand16();
+    return r1 < eps ? drl_uniform_index16(r2, n) : greedy;
+  }
+
   command void ActionSelection.step() {
     drl_decay_step(&decay);
   }

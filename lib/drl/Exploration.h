@@ -17,6 +17,12 @@ static inline uint8_t drl_uniform_index(uint16_t r, uint8_t n)
   return (uint8_t)(((uint32_t)r * n) >> 16);
 }
 
+/* The same over up to 65,535 actions (a centralized learner's joint ones). */
+static inline uint16_t drl_uniform_index16(uint16_t r, uint16_t n)
+{
+  return (uint16_t)(((uint32_t)r * n) >> 16);
+}
+
 /* With probability eps16 / 65536 a uniformly random action (r2), otherwise a
  * greedy one with ties rotated by tie_offset (see fix_argmax). r1 and r2 must
  * be independent draws. */

@@ -2,6 +2,10 @@
 #include "DrlMessages.h"
 #include "Exploration.h"
 
+#if DRL_EXPLORATION != DRL_EPSILON_GREEDY
+#error "central: its greedy action is not the argmax of a row of values, so it explores epsilon-greedily only (DRL_EXPLORATION)"
+#endif
+
 module CentralP @safe() {
   provides interface Init;
   provides interface Learner;
@@ -13,7 +17,7 @@ module CentralP @safe() {
     interface AMPacket;
     interface Timer<TMilli> as Wait;
     interface Traffic;
-    interface Random;
+    interface ActionSelection as Exploration;
   }
 }
 implementation {
@@ -26,7 +30,6 @@ implementation {
   int32_t rewards[DRL_AGENTS];
   uint8_t reported;
   uint16_t jointState, jointAction;   /* of the iteration being learnt */
-  drl_decay_t epsilon;
 
   uint8_t self;
   bool waiting;
@@ -41,7 +44,6 @@ implementation {
 
   command error_t Init.init() {
     self = DRL_AGENT_OF_NODE(TOS_NODE_ID);
-    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -77,7 +79,7 @@ implementation {
 
   /* The sink, with every report in (or given up on). */
   void learnAndDecide() {
-    uint16_t next = 0, a;
+    uint16_t next = 0;
     int32_t total = 0;
     int16_t* v;
     uint8_t i;
@@ -96,13 +98,10 @@ implementation {
     *v = fix_q_update(*v, fix_from_int(total, CENTRAL_Q_FRAC), q[next][argmax(q[next])], DRL_GAMMA16,
                       drl_visit_shift(&visits[jointState][jointAction]));
     greedy = argmax(q[next]);
-    a = greedy;
-    if (call Random.rand16() < drl_epsilon(&epsilon))
-      a = (uint16_t)(((uint32_t)call Random.rand16() * CENTRAL_JOINT) >> 16);
-    drl_decay_step(&epsilon);
-    chosen = a;
+    chosen = call Exploration.explore(greedy, CENTRAL_JOINT);
+    call Exploration.step();
     jointState = next;
-    jointAction = a;
+    jointAction = chosen;
     announce(chosen, greedy);
   }
 

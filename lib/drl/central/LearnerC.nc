@@ -6,7 +6,8 @@ configuration LearnerC {
   provides interface Learner;
 }
 implementation {
-  components CentralP, RandomC, MainC, TrafficC;
+  components CentralP, MainC, TrafficC;
+  components new ExplorationC(CENTRAL_Q_FRAC) as Exploration;
   components new AMSenderC(AM_DRL_REPORT) as ReportSender, new AMReceiverC(AM_DRL_REPORT) as ReportReceiver;
   components new AMSenderC(AM_DRL_JOINT) as JointSender, new AMReceiverC(AM_DRL_JOINT) as JointReceiver;
   components new TimerMilliC() as Wait;
@@ -19,6 +20,6 @@ implementation {
   CentralP.AMPacket -> ReportSender;
   CentralP.Wait -> Wait;
   CentralP.Traffic -> TrafficC;
-  CentralP.Random -> RandomC;
+  CentralP.Exploration -> Exploration;
   MainC.SoftwareInit -> CentralP;
 }

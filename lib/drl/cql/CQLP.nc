@@ -3,6 +3,10 @@
 #include "Exploration.h"
 #include "VariableElimination.h"
 
+#if DRL_EXPLORATION != DRL_EPSILON_GREEDY
+#error "cql: its greedy action is not the argmax of a row of values, so it explores epsilon-greedily only (DRL_EXPLORATION)"
+#endif
+
 /* A VE_UP message carries a whole table: it must fit one packet (less the
  * authentication trailer when the radio carries one: tos/lib/auth). */
 #ifdef AM_AUTH
@@ -28,7 +32,7 @@ module CQLP @safe() {
     interface Exchange as Deltas;
     interface Timer<TMilli> as Wait;
     interface Traffic;
-    interface Random;
+    interface ActionSelection as Exploration;
   }
 }
 implementation {
@@ -61,7 +65,6 @@ implementation {
   uint8_t br[DRL_VE_MAX_TABLE];
   message_t upMsg, downMsg;
   bool upBusy, downBusy;
-  drl_decay_t epsilon;
 
   command error_t Init.init() {
     const uint8_t scopes[DRL_AGENTS] = DRL_VE_SCOPE;
@@ -85,7 +88,6 @@ implementation {
     for (j = 0; j < DRL_AGENTS; j++)
       if (j != self && ((scopes[j] >> self) & 1))
         needed = TRUE;
-    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -99,17 +101,13 @@ implementation {
   }
 
   command uint8_t Learner.choose(uint8_t s) {
-    uint16_t eps, r1, r2;
     if (evaluating) {
       memcpy(best, trainedBest, sizeof best);
       iteration = trainedIteration;
       evaluating = FALSE;
     }
-    eps = drl_epsilon(&epsilon);
-    r1 = call Random.rand16();
-    r2 = call Random.rand16();
     state = s;
-    action = r1 < eps ? drl_uniform_index(r2, DRL_ACTIONS) : best[self];
+    action = (uint8_t)call Exploration.explore(best[self], DRL_ACTIONS);
     chosen[self] = action;
     return action;
   }
@@ -344,7 +342,7 @@ implementation {
         *w = fix_sat16((int32_t)*w + step);
       }
     }
-    drl_decay_step(&epsilon);
+    call Exploration.step();
     signal Learner.learnt(SUCCESS);
   }
 
@@ -353,7 +351,6 @@ implementation {
     switch (part) {
     case 0: *size = sizeof unary; return unary;
     case 1: *size = sizeof pair; return pair;
-    case 2: *size = sizeof epsilon; return &epsilon;
     default: return NULL;
     }
   }

@@ -7,11 +7,12 @@ configuration LearnerC {
   provides interface Learner;
 }
 implementation {
-  components CQLP, RandomC, MainC, TrafficC;
+  components CQLP, MainC, TrafficC;
   components new AMSenderC(AM_DRL_VE_UP) as UpSender, new AMReceiverC(AM_DRL_VE_UP) as UpReceiver;
   components new AMSenderC(AM_DRL_VE_DOWN) as DownSender, new AMReceiverC(AM_DRL_VE_DOWN) as DownReceiver;
   components new ExchangeC(AM_DRL_DELTA, DRL_KIND_DELTA) as Deltas;
   components new TimerMilliC() as Wait;
+  components new ExplorationC(CQL_Q_FRAC) as Exploration;
 
   Learner = CQLP;
   CQLP.UpSend -> UpSender;
@@ -22,7 +23,7 @@ implementation {
   CQLP.Deltas -> Deltas;
   CQLP.Wait -> Wait;
   CQLP.Traffic -> TrafficC;
-  CQLP.Random -> RandomC;
+  CQLP.Exploration -> Exploration;
   MainC.SoftwareInit -> CQLP;
 
   components CheckpointC;

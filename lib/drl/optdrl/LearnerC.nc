@@ -6,11 +6,12 @@ configuration LearnerC {
   provides interface Learner;
 }
 implementation {
-  components OptDRLP, RandomC, MainC;
+  components OptDRLP, MainC;
+  components new ExplorationC(OPT_Q_FRAC) as Exploration;
   components RewardC as Reward;
   Learner = OptDRLP;
   OptDRLP.RewardSource -> Reward;
-  OptDRLP.Random -> RandomC;
+  OptDRLP.Exploration -> Exploration;
   MainC.SoftwareInit -> OptDRLP;
 
   components CheckpointC;

@@ -1,17 +1,20 @@
 #include "Drl.h"
 #include "Exploration.h"
 
+#if DRL_EXPLORATION != DRL_EPSILON_GREEDY
+#error "optdrl: its greedy action is not the argmax of a row of values, so it explores epsilon-greedily only (DRL_EXPLORATION)"
+#endif
+
 module OptDRLP @safe() {
   provides interface Init;
   provides interface Learner;
   provides interface Snapshot;
   uses interface RewardSource;
-  uses interface Random;
+  uses interface ActionSelection as Exploration;
 }
 implementation {
   int16_t q[DRL_STATES][DRL_ACTIONS];
   uint8_t policy[DRL_STATES];
-  drl_decay_t epsilon;
   uint8_t state, action, nextState;
 
   /* The lower bound of returns, R_min / (1 - gamma), in value units. */
@@ -29,16 +32,12 @@ implementation {
       /* pi_0 is arbitrary: rotated by the mote's id, never action 0 for all. */
       policy[s] = (uint8_t)(TOS_NODE_ID % DRL_ACTIONS);
     }
-    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
   command uint8_t Learner.choose(uint8_t s) {
-    uint16_t eps = drl_epsilon(&epsilon);
-    uint16_t r1 = call Random.rand16();
-    uint16_t r2 = call Random.rand16();
     state = s;
-    action = r1 < eps ? drl_uniform_index(r2, DRL_ACTIONS) : policy[s];
+    action = (uint8_t)call Exploration.explore(policy[s], DRL_ACTIONS);
     return action;
   }
 
@@ -63,7 +62,7 @@ implementation {
       q[state][action] = target;
     if (fix_max(q[state], DRL_ACTIONS) > before)
       policy[state] = action;
-    drl_decay_step(&epsilon);
+    call Exploration.step();
     signal Learner.learnt(SUCCESS);
   }
 
@@ -72,7 +71,6 @@ implementation {
     switch (part) {
     case 0: *size = sizeof q; return q;
     case 1: *size = sizeof policy; return policy;
-    case 2: *size = sizeof epsilon; return &epsilon;
     default: return NULL;
     }
   }

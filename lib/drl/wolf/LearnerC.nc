@@ -7,10 +7,12 @@ configuration LearnerC {
 }
 implementation {
   components WoLFP, RandomC, MainC;
+  components new ExplorationC(WOLF_Q_FRAC) as Exploration;
   components RewardC as Reward;
   Learner = WoLFP;
   WoLFP.RewardSource -> Reward;
   WoLFP.Random -> RandomC;
+  WoLFP.Exploration -> Exploration;
   MainC.SoftwareInit -> WoLFP;
 
   components CheckpointC;

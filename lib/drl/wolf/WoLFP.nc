@@ -1,12 +1,17 @@
 #include "Drl.h"
 #include "Exploration.h"
 
+#if DRL_EXPLORATION != DRL_EPSILON_GREEDY
+#error "wolf: its greedy action is not the argmax of a row of values, so it explores epsilon-greedily only (DRL_EXPLORATION)"
+#endif
+
 module WoLFP @safe() {
   provides interface Init;
   provides interface Learner;
   provides interface Snapshot;
   uses interface RewardSource;
   uses interface Random;
+  uses interface ActionSelection as Exploration;
 }
 implementation {
   enum { CERTAIN = 65535U };
@@ -15,7 +20,6 @@ implementation {
   uint16_t avg[DRL_STATES][DRL_ACTIONS];
   uint16_t visitsOfState[DRL_STATES];
   uint8_t visits[DRL_STATES][DRL_ACTIONS];
-  drl_decay_t epsilon;
   uint8_t state, action, nextState;
 
   /* Uniform probabilities summing to CERTAIN (65535, probability 1) exactly. */
@@ -35,7 +39,6 @@ implementation {
       uniform(pi[s]);
       uniform(avg[s]);
     }
-    drl_epsilon_init(&epsilon);
     return SUCCESS;
   }
 
@@ -48,11 +51,9 @@ implementation {
   }
 
   command uint8_t Learner.choose(uint8_t s) {
-    uint16_t eps = drl_epsilon(&epsilon);
-    uint16_t r1 = call Random.rand16();
-    uint16_t r2 = call Random.rand16();
+    uint8_t played = drl_sample_weighted(pi[s], DRL_ACTIONS, call Random.rand16());
     state = s;
-    action = r1 < eps ? drl_uniform_index(r2, DRL_ACTIONS) : drl_sample_weighted(pi[s], DRL_ACTIONS, r2);
+    action = (uint8_t)call Exploration.explore(played, DRL_ACTIONS);
     return action;
   }
 
@@ -111,7 +112,7 @@ implementation {
                       drl_visit_shift(&visits[state][action]));
     average(state);
     climb(state);
-    drl_decay_step(&epsilon);
+    call Exploration.step();
     signal Learner.learnt(SUCCESS);
   }
 
@@ -123,7 +124,6 @@ implementation {
     case 2: *size = sizeof avg; return avg;
     case 3: *size = sizeof visitsOfState; return visitsOfState;
     case 4: *size = sizeof visits; return visits;
-    case 5: *size = sizeof epsilon; return &epsilon;
     default: return NULL;
     }
   }
