@@ -113,3 +113,11 @@ def test_strings_are_escaped(tmp_path):
         conf.write_text(f.read().replace("name = Setting 2", "name = " + odd))
     obj = json.loads(simapp(experiment.build("il", "2"), "--json", "--setting", str(conf), "--iterations", "5"))
     assert obj["room"]["setting"] == odd
+
+
+def test_arrays_of_more_than_256_items_stay_json(sim_app):
+    """A counter of items once wrapped at 256 and dropped a comma: a light-grid
+    run of 60,000 iterations has 600 windows of 100."""
+    sim_dir = sim_app("tests/RadioCounter")
+    obj = json.loads(simapp(sim_dir, "--json", "--motes", "300", "--seconds", "1"))
+    assert [m["mote"] for m in obj["per_mote"]] == list(range(300))

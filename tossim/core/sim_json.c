@@ -8,7 +8,7 @@ void sim_json_begin(sim_json_t *j, FILE *f)
 {
   j->f = f;
   j->depth = 0;
-  j->items[0] = 0;
+  j->started[0] = 0;
   j->closer[0] = '}';
   fputc('{', f);
 }
@@ -40,8 +40,9 @@ static void put_string(FILE *f, const char *s)
 
 static void item(sim_json_t *j, const char *key)
 {
-  if (j->items[j->depth]++)
+  if (j->started[j->depth])
     fputc(',', j->f);
+  j->started[j->depth] = 1;
   if (key) {
     put_string(j->f, key);
     fputc(':', j->f);
@@ -57,7 +58,7 @@ static void open_nested(sim_json_t *j, const char *key, char opener, char closer
   item(j, key);
   fputc(opener, j->f);
   j->depth++;
-  j->items[j->depth] = 0;
+  j->started[j->depth] = 0;
   j->closer[j->depth] = closer;
 }
 

@@ -14,7 +14,7 @@
 typedef struct {
   FILE *f;
   int depth;
-  uint8_t items[SIM_JSON_MAX_DEPTH];   /* written so far at each depth: commas */
+  uint8_t started[SIM_JSON_MAX_DEPTH]; /* an item written at this depth: the next needs a comma */
   char closer[SIM_JSON_MAX_DEPTH];
 } sim_json_t;
 
