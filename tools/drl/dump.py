@@ -84,7 +84,7 @@ def read_records(f, decoder, cls=None):
 def decode_stream(data, cls=None):
     """Records for every good AM frame in a byte string, and the decoder's counts."""
     frames, stats = serial.decode_frames(data)
-    return records_of(frames, stats, cls), stats
+    return records_of(frames, stats, cls, messages.decoder(cls) if cls is not None else None), stats
 
 
 _AM_HEADER = struct.Struct(">HHBBB")     # dest, src, length, group, type

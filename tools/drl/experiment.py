@@ -373,11 +373,13 @@ def serial_reports(data, status_cls, traffic_cls):
     frames counted (a simulated stream should have none)."""
     records, stats = dump.decode_stream(data, status_cls)
     status, traffic = [], []
+    status_type, traffic_type = status_cls.get_amType(), traffic_cls.get_amType()
+    decode_traffic = messages.decoder(traffic_cls)
     for r in records:
-        if r["am_type"] == status_cls.get_amType():
+        if r["am_type"] == status_type:
             status.append(r)
-        elif r["am_type"] == traffic_cls.get_amType():
-            r.update(messages.decode(traffic_cls, bytes.fromhex(r.pop("payload"))))
+        elif r["am_type"] == traffic_type:
+            r.update(decode_traffic(bytes.fromhex(r.pop("payload"))))
             traffic.append(r)
     return status, traffic, dump.corrupt_count(stats)
 

@@ -6,6 +6,7 @@ Generated classes are cached under build/mig/ and rebuilt when the header
 changes.
 """
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -64,10 +65,15 @@ def load(header, struct, include_dirs=()):
 
 def fields(cls):
     """The scalar fields of a mig class, in declaration (offset) order."""
+    return list(_fields(cls))
+
+
+@functools.lru_cache(maxsize=None)
+def _fields(cls):
     names = [n[len("offsetBits_"):] for n in dir(cls) if n.startswith("offsetBits_")]
     probe = cls()
     scalar = [n for n in names if not getattr(probe, "isArray_" + n)()]
-    return sorted(scalar, key=lambda n: getattr(probe, "offsetBits_" + n)())
+    return tuple(sorted(scalar, key=lambda n: getattr(probe, "offsetBits_" + n)()))
 
 
 def decode(cls, payload):
@@ -79,6 +85,7 @@ def decode(cls, payload):
     return {n: getattr(msg, "get_" + n)() for n in fields(cls)}
 
 
+@functools.lru_cache(maxsize=None)
 def decoder(cls):
     """decode() for one class, fast: one struct.unpack when every scalar
     field is a whole big-endian integer of 1, 2, 4 or 8 bytes (nx_uint*,
