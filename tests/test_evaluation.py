@@ -67,8 +67,9 @@ def test_il_on_setting_2_is_optimal_at_every_point():
 
 
 def test_run_summary_says_which_criterion_and_keeps_the_online_one(tmp_path):
+    # The phases are on by default (the spec's every 500 iterations, 5 steps).
     done = subprocess.run([LIGHTGRID, "run", "-a", "il", "-s", "2", "--runs", "2", "-n", "1500", "--quiet",
-                           "--json", "--evaluate-every", "500", "--out", str(tmp_path)],
+                           "--json", "--out", str(tmp_path)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     s = json.loads(done.stdout)
@@ -79,10 +80,17 @@ def test_run_summary_says_which_criterion_and_keeps_the_online_one(tmp_path):
         assert key in s
     assert 0 <= s["greedy_optimal_share"] <= 1
     names = sorted(os.listdir(tmp_path))
-    assert "il-setting2-deterministic-ideal-eval500x5-seed1.json" in names
-    r = json.load(open(tmp_path / "il-setting2-deterministic-ideal-eval500x5-seed1.json"))
+    assert "il-setting2-deterministic-ideal-seed1.json" in names
+    r = json.load(open(tmp_path / "il-setting2-deterministic-ideal-seed1.json"))
     assert r["convergence_iteration"] in (500, 1000, 1500, None)
     assert "online_convergence_iteration" in r
+    # Without phases, the online criterion, under names of their own.
+    done = subprocess.run([LIGHTGRID, "run", "-a", "il", "-s", "2", "--runs", "1", "-n", "1500", "--quiet",
+                           "--json", "--evaluate-every", "0", "--out", str(tmp_path)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    s = json.loads(done.stdout)
+    assert s["evaluate_every"] == 0 and s["converged_fraction"] == s["online_converged_fraction"]
+    assert os.path.isfile(tmp_path / "il-setting2-deterministic-ideal-online-seed1.json")
 
 
 @pytest.mark.parametrize("args, words", [
@@ -111,7 +119,7 @@ def test_a_sweep_plays_the_phases_too(tmp_path):
                            "--evaluate-every", "500", "--quiet", "-j", "1", "--out", str(tmp_path)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    r = json.load(open(tmp_path / "il-setting2-deterministic-ideal-eval500x5-seed1.json"))
+    r = json.load(open(tmp_path / "il-setting2-deterministic-ideal-seed1.json"))
     assert r["evaluate_every"] == 500 and r["convergence_iteration"] in (500, 1000, None)
 
 

@@ -61,7 +61,8 @@ def test_il_converges_on_setting_1_in_most_runs(tmp_path):
 
 @pytest.fixture(scope="module")
 def short_run():
-    return experiment.run(experiment.params("il", "2", iterations=2500, seed=3, energy=True))
+    # Without evaluation phases: the last one plays after the final report.
+    return experiment.run(experiment.params("il", "2", iterations=2500, seed=3, energy=True, evaluate_every=0))
 
 
 def test_serial_counters_equal_the_simulators_tallies(short_run):

@@ -87,7 +87,8 @@ def cli_results():
         with tempfile.TemporaryDirectory() as tmp:
             done = subprocess.run([os.path.join(paths.ROOT, "scripts", "lightgrid"), "run", "-a", alg, "-s", setting,
                                    "-e", env, "--seed", str(seed), "--runs", str(runs), "-n", str(ITERATIONS),
-                                   "--no-energy", "--json", "-q", "-o", tmp, "-j", "1"],
+                                   "--no-energy", "--json", "-q", "-o", tmp, "-j", "1",
+                                   "--evaluate-every", "0"],      # recorded on the online criterion
                                   capture_output=True, text=True, cwd=paths.ROOT)
             assert done.returncode == 0, done.stderr
             summary = json.loads(done.stdout)
@@ -98,7 +99,7 @@ def cli_results():
                     with open(os.path.join(tmp, name)) as f:
                         r = json.load(f)
                     r.pop("build_hash")     # a hash of the sources: moving code changes it
-                    files[name] = r
+                    files[name.replace("-online-", "-")] = r    # named before the phases were the default
         out["%s %s %s seed%d x%d" % (alg, setting, env, seed, runs)] = {"summary": summary, "runs": files}
     return out
 

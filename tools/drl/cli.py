@@ -7,7 +7,7 @@ import signal
 import sys
 import tempfile
 
-from . import bench, dump, experiment, messages, paths, report, room, runner, simrun, topology, watch
+from . import bench, dump, experiment, messages, paths, report, results, room, runner, simrun, topology, watch
 
 RADIO_COUNTER = "tests/RadioCounter"
 REPORT = (os.path.join(paths.ROOT, "apps", "tests", "RadioCounter", "RadioCounter.h"), "radio_count_report")
@@ -380,6 +380,24 @@ def cmd_report(args):
         print("wrote %s" % args.png, file=sys.stderr)
 
 
+def cmd_results(args):
+    """The thesis's protocol and docs/results.md (drl.results)."""
+    output_dir(args.out, "--out")
+    output_dir(args.figures, "--figures")
+    if os.path.isdir(args.doc):
+        fail("--doc %s is a directory, not a file" % args.doc)
+    dirs = {name: os.path.join(args.out, name) for name in ("main", "rho", "sensitivity")}
+    try:
+        if not args.write_only:
+            dirs = results.run(args.out, args.runs, args.side_runs, args.iterations, workers=args.workers,
+                               scheduler=args.scheduler, quiet=args.quiet)
+        written = results.write(dirs, args.doc, args.figures, main_runs=args.runs, side_runs=args.side_runs)
+    except (results.ResultsError, report.ReportError, experiment.ExperimentError) as e:
+        fail(str(e))
+    print("wrote %s and %d files of the sweeps' reports under %s" % (args.doc, len(written) - 1, args.figures),
+          file=sys.stderr)
+
+
 def cmd_bench(args):
     if args.case in ("all", "lightgrid"):
         bench.lightgrid()
@@ -635,11 +653,11 @@ def parser():
     r.add_argument("--no-auth", action="store_true",
                    help="motes whose radio does not authenticate (AUTH=0 builds); by default every "
                         "neighbour and room message carries a counter and a Chaskey-12 tag")
-    r.add_argument("--evaluate-every", type=int, default=0, metavar="E",
+    r.add_argument("--evaluate-every", type=int, default=experiment.EVALUATE_EVERY, metavar="E",
                    help="after every E iterations and after the last, an evaluation phase: the team plays "
                         "greedily in the deterministic room and learns nothing, then the light is put back; "
-                        "convergence is then read on these phases (0: none, the online criterion)")
-    r.add_argument("--evaluate-steps", type=int, default=5, metavar="K",
+                        "convergence is read on these phases (0: none, the online criterion)")
+    r.add_argument("--evaluate-steps", type=int, default=experiment.EVALUATE_STEPS, metavar="K",
                    help="iterations of an evaluation phase; its last joint action is the phase's result")
     r.set_defaults(func=cmd_run)
 
@@ -682,9 +700,9 @@ def parser():
     sw.add_argument("--json", action="store_true", help="print the summaries as JSON")
     sw.add_argument("--no-energy", action="store_true",
                     help="do not measure the Mica2 image's handler table; CPU and total energy are then null")
-    sw.add_argument("--evaluate-every", type=non_negative_int, default=0, metavar="E",
+    sw.add_argument("--evaluate-every", type=non_negative_int, default=experiment.EVALUATE_EVERY, metavar="E",
                     help="evaluation phases after every E iterations, as lightgrid run's (0: none)")
-    sw.add_argument("--evaluate-steps", type=positive(int), default=5, metavar="K",
+    sw.add_argument("--evaluate-steps", type=positive(int), default=experiment.EVALUATE_STEPS, metavar="K",
                     help="iterations of an evaluation phase")
     sw.set_defaults(func=cmd_sweep)
 
@@ -722,6 +740,30 @@ def parser():
     t.add_argument("--energy", action="store_true",
                    help="the energy table instead: all motes' joules per learner and setting, CPU, radio, LEDs")
     t.set_defaults(func=cmd_report)
+
+    res = subcommand(sub, "results", "lightgrid results                      # the full protocol, hours\n"
+                     "  lightgrid results --runs 200 --side-runs 50   # a smaller sample, the same tables",
+                     help="the thesis's protocol (every learner on Settings 1-4, rho sweep, sensitivity) as "
+                          "sweeps, written up as docs/results.md with each sweep's report")
+    res.add_argument("--runs", type=positive(int), default=results.MAIN_RUNS,
+                     help="seeds per learner and setting in the main sweep")
+    res.add_argument("--side-runs", type=positive(int), default=results.SIDE_RUNS,
+                     help="seeds per point of the rho and sensitivity sweeps")
+    res.add_argument("--iterations", "-n", type=positive(int), default=results.ITERATIONS,
+                     help="iterations per run")
+    res.add_argument("--out", "-o", default=os.path.join(paths.ROOT, "results", "protocol"),
+                     help="where the sweeps keep their runs, a directory per sweep; current runs are reused")
+    res.add_argument("--doc", default=os.path.join(paths.ROOT, "docs", "results.md"),
+                     help="the write-up")
+    res.add_argument("--figures", default=os.path.join(paths.ROOT, "docs", "results"),
+                     help="each sweep's report (tables, CSV, PNG), a directory per sweep")
+    res.add_argument("--write-only", action="store_true",
+                     help="run nothing: write up the runs already in --out")
+    res.add_argument("--workers", "-j", type=positive(int),
+                     help="worker processes of the local cluster (default: one per CPU)")
+    res.add_argument("--scheduler", metavar="tcp://HOST:8786", help="a running Dask scheduler, as for sweep")
+    res.add_argument("--quiet", "-q", action="store_true", help="no progress display")
+    res.set_defaults(func=cmd_results)
 
     c = subcommand(sub, "chip", "lightgrid chip --mote 1-2=apps/tests/RadioCounter/build/mica2/main.exe --seconds 10",
                    help="Mica2 firmware images on simulated chips (simavr, CC1000 model, "

@@ -384,6 +384,20 @@ def serial_reports(data, status_cls, traffic_cls):
     return status, traffic, dump.corrupt_count(stats)
 
 
+# The spec's evaluation phases (Metrics): every 500 iterations and after the
+# last, 5 iterations of greedy play; 0 turns them off (the online criterion).
+EVALUATE_EVERY = 500
+EVALUATE_STEPS = 5
+
+
+def phases_label(every, steps):
+    """How names mark the evaluation phases: nothing for the default ones,
+    "online" for none (the online criterion), "evalExK" for others."""
+    if not every:
+        return "online"
+    return "" if (every, steps) == (EVALUATE_EVERY, EVALUATE_STEPS) else "eval%dx%d" % (every, steps)
+
+
 def case_name(p):
     """What names a case: everything of the parameters but the seed (a
     setting file by its base name and a hash of its path: setting_tag)."""
@@ -393,7 +407,8 @@ def case_name(p):
     adversary = "-adv-" + re.sub(r"[:,+]", "-", p["adversary"]).replace("=", "") if p.get("adversary") else ""
     reboot = "-reboot-" + re.sub(r"[:,]", "-", p["reboot"]) if p.get("reboot") else ""
     defines = "".join("-" + d[2:] for d in p["defines"].split()) if p.get("defines") else ""
-    phases = "-eval%dx%d" % (p["evaluate_every"], p["evaluate_steps"]) if p.get("evaluate_every") else ""
+    phases = phases_label(p.get("evaluate_every") or 0, p.get("evaluate_steps"))
+    phases = "-" + phases if phases else ""
     return "%s-%s-%s%s-%s%s%s%s%s%s%s" % (p["algorithm"], setting_tag(p["setting"]), p["environment"], rho,
                                           p["channel"], loss, auth, adversary, reboot, defines, phases)
 
@@ -404,7 +419,7 @@ def run_name(p):
 
 def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=60000, seed=1,
            channel="ideal", loss=0.0, energy=False, auth=True, adversary=None, reboot=None, defines=None,
-           evaluate_every=0, evaluate_steps=5):
+           evaluate_every=EVALUATE_EVERY, evaluate_steps=EVALUATE_STEPS):
     """A run's parameters. With energy, the CPU's energy is charged from the
     Mica2 image's handler table (built and measured first if need be);
     without, CPU and total energy are None: unknown, not estimated. With
@@ -415,7 +430,7 @@ def params(algorithm, setting, environment="deterministic", rho=0.2, iterations=
     motes when the room beacons those iterations (simapp --reboot). Defines
     are -D flags the learner is built with ({NAME: value} or
     "-DNAME=VALUE ..."), kept in one spelling: sorted by name. With
-    evaluate_every E > 0, the team plays an evaluation phase of
+    evaluate_every E > 0 (by default EVALUATE_EVERY), the team plays an evaluation phase of
     evaluate_steps iterations after every E iterations and after the last
     (simapp --evaluate-every), and convergence is read on those; without,
     on the online criterion (and the parameters say nothing of it, so that

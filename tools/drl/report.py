@@ -320,8 +320,8 @@ def condition_title(c):
         extra.append("reboots %s" % c["reboot"])
     if c["defines"]:
         extra.append(c["defines"])
-    if c["evaluate_every"]:
-        extra.append("evaluated every %d iterations (%d steps)" % (c["evaluate_every"], c["evaluate_steps"]))
+    extra.append("greedy policy evaluated every %d iterations (%d steps)" % (c["evaluate_every"], c["evaluate_steps"])
+                 if c["evaluate_every"] else "online criterion")
     return ", ".join([c.get("setting_name") or "Setting %s" % c["setting"], env, "%s channel" % c["channel"],
                       "{:,} iterations".format(int(c["iterations"]))] + extra)
 
@@ -340,8 +340,9 @@ def condition_slug(c):
         if c[k]:
             words.append("%s-%s" % (k, c[k]))
     words += [d[2:] for d in str(c["defines"]).split()]
-    if c["evaluate_every"]:
-        words.append("eval%dx%d" % (c["evaluate_every"], c["evaluate_steps"]))
+    phases = experiment.phases_label(c["evaluate_every"], c["evaluate_steps"])
+    if phases:
+        words.append(phases)
     return re.sub(r"[^A-Za-z0-9_.=-]+", "-", "-".join(words))
 
 
