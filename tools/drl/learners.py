@@ -11,6 +11,9 @@ says what the tools need to know of it (lib/drl/README.md):
                        one of COUNTS (what it means is the test's oracle,
                        tests/test_learners.py)
     DRL_MICA2          1 if it runs on a Mica2, 0 if not
+    DRL_STUDIES        the sensitivity studies it takes part in, "study:PARAMETER ...",
+                       a study being one of STUDIES, PARAMETER the -D name its build
+                       uses for it (a learner whose build ignores one leaves it out)
 Every list of learners the tools and tests use comes from here."""
 
 import collections
@@ -22,16 +25,19 @@ from . import paths
 
 LIB = os.path.join(paths.ROOT, "lib", "drl")
 
-Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2")
+Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2 studies")
 # Messages per iteration of one kind: one per mote, per mote with a neighbour,
 # per mote but one, one in all; per mote that sends a VE table up, per mote in
 # another's VE scope.
 COUNTS = ("motes", "linked", "others", "one", "ve_senders", "ve_scoped")
+# The thesis's sensitivity studies (report.STUDIES says their values).
+STUDIES = ("gamma", "alpha", "epsilon")
 
-_DEFINE = re.compile(r'^#define\s+(DRL_NAME|DRL_ORDER|DRL_TITLE|DRL_VALUE_TABLES|DRL_OTHER_TABLES|DRL_MESSAGES|DRL_MICA2)'
+_DEFINE = re.compile(r'^#define\s+(DRL_NAME|DRL_ORDER|DRL_TITLE|DRL_VALUE_TABLES|DRL_OTHER_TABLES|DRL_MESSAGES|DRL_MICA2|DRL_STUDIES)'
                      r'\s+(?:"([^"]*)"|(\d+))\s*$', re.M)
 _FIELDS = ("DRL_NAME", "DRL_ORDER", "DRL_TITLE", "DRL_VALUE_TABLES", "DRL_OTHER_TABLES", "DRL_MESSAGES",
-           "DRL_MICA2")
+           "DRL_MICA2", "DRL_STUDIES")
+_PARAMETER = re.compile(r"^[A-Z][A-Z0-9_]*$")
 _TABLE = re.compile(r"^[A-Za-z_]\w*\.[A-Za-z_]\w*$")
 
 
@@ -58,6 +64,17 @@ def _messages(path, text):
     return found
 
 
+def _studies(path, text):
+    found = {}
+    for word in text.split():
+        study, _, name = word.partition(":")
+        if study not in STUDIES or not _PARAMETER.match(name):
+            raise LearnerError("%s: DRL_STUDIES entry '%s' is not study:PARAMETER with a study among %s"
+                               % (path, word, ", ".join(STUDIES)))
+        found[study] = name
+    return found
+
+
 def _read(directory):
     path = os.path.join(LIB, directory, "LearnerConfig.h")
     try:
@@ -78,7 +95,8 @@ def _read(directory):
         raise LearnerError("%s: DRL_VALUE_TABLES names no table" % path)
     return Learner(directory, int(found["DRL_ORDER"]), found["DRL_TITLE"],
                    _tables(path, found["DRL_VALUE_TABLES"]), _tables(path, found["DRL_OTHER_TABLES"]),
-                   _messages(path, found["DRL_MESSAGES"]), found["DRL_MICA2"] == "1")
+                   _messages(path, found["DRL_MESSAGES"]), found["DRL_MICA2"] == "1",
+                   _studies(path, found["DRL_STUDIES"]))
 
 
 @functools.lru_cache(maxsize=None)

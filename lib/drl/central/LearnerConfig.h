@@ -32,6 +32,7 @@
 #define DRL_OTHER_TABLES "CentralP.visits"
 #define DRL_MESSAGES "report:others joint:one"
 #define DRL_MICA2 0
+#define DRL_STUDIES "gamma:DRL_GAMMA16 alpha:DRL_ALPHA_SHIFT epsilon:DRL_EPSILON_FLOOR16"
 #define DRL_MESSAGE_KINDS 2
 #define DRL_KIND_REPORT 0
 #define DRL_KIND_JOINT 1

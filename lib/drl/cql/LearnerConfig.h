@@ -52,6 +52,7 @@
 #define DRL_OTHER_TABLES ""
 #define DRL_MESSAGES "ve_up:ve_senders ve_down:ve_scoped delta:motes"
 #define DRL_MICA2 1
+#define DRL_STUDIES "gamma:DRL_GAMMA16 alpha:DRL_CQL_ALPHA_SHIFT epsilon:DRL_EPSILON_FLOOR16"
 #define DRL_MESSAGE_KINDS 3
 #define DRL_KIND_VE_UP 0
 #define DRL_KIND_VE_DOWN 1

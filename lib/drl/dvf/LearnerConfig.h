@@ -21,6 +21,7 @@
 #define DRL_OTHER_TABLES "DVFP.visits"
 #define DRL_MESSAGES "value:linked"
 #define DRL_MICA2 1
+#define DRL_STUDIES "gamma:DRL_GAMMA16 alpha:DRL_ALPHA_SHIFT epsilon:DRL_EPSILON_FLOOR16"
 #define DRL_MESSAGE_KINDS 1
 #define DRL_KIND_VALUE 0
 

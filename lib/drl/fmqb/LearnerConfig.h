@@ -14,6 +14,7 @@
 #define DRL_OTHER_TABLES "FMQP.n FMQP.nmax FMQP.visits"
 #define DRL_MESSAGES "reward:motes"
 #define DRL_MICA2 1
+#define DRL_STUDIES "gamma:DRL_GAMMA16 alpha:DRL_ALPHA_SHIFT"
 #include "FMQConfig.h"
 
 #endif

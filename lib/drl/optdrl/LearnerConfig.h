@@ -28,6 +28,7 @@
 #define DRL_OTHER_TABLES "OptDRLP.policy"
 #define DRL_MESSAGES "reward:motes"
 #define DRL_MICA2 1
+#define DRL_STUDIES "gamma:DRL_GAMMA16 epsilon:DRL_EPSILON_FLOOR16"
 
 #ifndef DRL_REWARD
 #define DRL_REWARD DRL_REWARD_GLOBAL

@@ -29,6 +29,7 @@
 #define DRL_OTHER_TABLES "WoLFP.pi WoLFP.avg WoLFP.visits WoLFP.visitsOfState"
 #define DRL_MESSAGES ""
 #define DRL_MICA2 1
+#define DRL_STUDIES "gamma:DRL_GAMMA16 alpha:DRL_ALPHA_SHIFT epsilon:DRL_EPSILON_FLOOR16"
 
 #ifndef DRL_WOLF_DELTA_WIN16
 #define DRL_WOLF_DELTA_WIN16 64U
