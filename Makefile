@@ -7,9 +7,10 @@
 #   make test    run the test suite
 #   make test-quick  the suite less its long statistical and chip runs (-m 'not slow')
 #   make bench   simulator speed figures (light-grid runs, events per second)
+#   make results the thesis's protocol and docs/results.md (hours; RUNS=200 SIDE_RUNS=50 for a sample)
 #   make clean   remove build outputs
 
-KNOWN_GOALS := all deps sim mica2 test test-quick bench clean help
+KNOWN_GOALS := all deps sim mica2 test test-quick bench results clean help
 UNKNOWN_GOALS := $(filter-out $(KNOWN_GOALS),$(MAKECMDGOALS))
 ifneq ($(UNKNOWN_GOALS),)
 $(error unknown target '$(firstword $(UNKNOWN_GOALS))' (targets: $(KNOWN_GOALS)))
@@ -25,7 +26,7 @@ MICA2_APPS := apps/Blink apps/tests/TestLearnerReplay apps/tests/RadioCounter ap
 MICA2_LEARNERS := $(patsubst lib/drl/%/LearnerConfig.h,%,$(shell grep -l '^\#define DRL_MICA2 1' lib/drl/*/LearnerConfig.h))
 HARNESS := platforms/mica2/simavr
 
-.PHONY: all deps sim mica2 test test-quick bench clean help
+.PHONY: all deps sim mica2 test test-quick bench results clean help
 all: sim mica2
 
 help:
@@ -51,6 +52,9 @@ test-quick:
 
 bench:
 	scripts/lightgrid bench
+
+results:
+	scripts/lightgrid results $(if $(RUNS),--runs $(RUNS)) $(if $(SIDE_RUNS),--side-runs $(SIDE_RUNS))
 
 clean:
 	@for app in $(SIM_APPS) $(MICA2_APPS) apps/RoomNode; do rm -rf $$app/build; done

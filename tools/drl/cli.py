@@ -391,7 +391,7 @@ def cmd_results(args):
         if not args.write_only:
             dirs = results.run(args.out, args.runs, args.side_runs, args.iterations, workers=args.workers,
                                scheduler=args.scheduler, quiet=args.quiet)
-        written = results.write(dirs, args.doc, args.figures, main_runs=args.runs, side_runs=args.side_runs)
+        written = results.write(dirs, args.doc, args.figures, side_runs=args.side_runs)
     except (results.ResultsError, report.ReportError, experiment.ExperimentError) as e:
         fail(str(e))
     print("wrote %s and %d files of the sweeps' reports under %s" % (args.doc, len(written) - 1, args.figures),

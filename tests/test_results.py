@@ -1,0 +1,102 @@
+"""lightgrid results (drl.results): the protocol's sweeps and the write-up's
+statistics, on runs whose outcome the test decides."""
+
+import copy
+import json
+import os
+import subprocess
+
+import pytest
+
+from conftest import ROOT
+from drl import experiment, learners, report, results
+
+LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
+
+
+def test_the_rank_test_tells_apart_what_differs_and_not_what_does_not():
+    p, below = results.rank_test([1, 2, 3, 4, 5] * 6, [1, 2, 3, 4, 5] * 6)
+    assert p == pytest.approx(1.0) and below == pytest.approx(0.5)
+    p, below = results.rank_test([500.0] * 30, [5000.0] * 20 + [float("inf")] * 10)
+    assert p < 1e-6 and below == pytest.approx(1.0)
+    # A run that never converged is slower than every one that did, ties count half.
+    p, below = results.rank_test([float("inf")] * 10, [float("inf")] * 10)
+    assert p == 1.0 and below == pytest.approx(0.5)
+
+
+def test_the_plan_is_the_protocol():
+    plan = results.plan()
+    main = dict(plan)["main"]
+    assert main[main.index("-a") + 1].split(",") == learners.names()
+    assert main[main.index("-s") + 1] == "1,2,3,4" and main[main.index("--runs") + 1] == "2000"
+    rho = dict(plan)["rho"]
+    assert rho[rho.index("-a") + 1] == "il,dvf,optdrl,fmq" and rho[rho.index("--rho") + 1] == "0.1,0.2,0.3,0.4"
+    sens = [args for name, args in plan if name == "sensitivity"]
+    params = {a[a.index("--param") + 1].split("=")[0]: a[a.index("-a") + 1].split(",") for a in sens}
+    # Each learner in the studies it declares, under the name its build uses
+    # (CQL's own alpha; OptDRL has no learning rate, Boltzmann FMQ no epsilon).
+    assert set(params) == {"DRL_GAMMA16", "DRL_ALPHA_SHIFT", "DRL_CQL_ALPHA_SHIFT", "DRL_EPSILON_FLOOR16"}
+    assert params["DRL_CQL_ALPHA_SHIFT"] == ["cql"]
+    assert not {"cql", "optdrl"} & set(params["DRL_ALPHA_SHIFT"]) and "fmqb" not in params["DRL_EPSILON_FLOOR16"]
+    assert sorted(params["DRL_GAMMA16"]) == sorted(learners.names())
+    assert all(a[a.index("--runs") + 1] == ("2000" if n == "main" else "200") and a[a.index("-n") + 1] == "60000"
+               for n, a in plan)
+
+
+@pytest.fixture(scope="module")
+def template():
+    return experiment.run(experiment.params("il", "2", iterations=600, seed=1))
+
+
+def fake_runs(template, d, cases):
+    """Result files made from one real run, with the outcomes the test wants:
+    cases is [(algorithm, setting, environment, rho, defines, converged at or None, energy, runs)]."""
+    os.makedirs(d, exist_ok=True)
+    for alg, setting, env, rho, defines, at, energy, n in cases:
+        for seed in range(1, n + 1):
+            r = copy.deepcopy(template)
+            p = experiment.params(alg, setting, env, rho, 60000, seed, defines=defines)
+            r.update(p)
+            r.update(converged=at is not None, convergence_iteration=at, setting_name="Setting %s" % setting)
+            r["energy_joules"] = dict(r["energy_joules"], total=energy + seed % 3)
+            experiment.write_result(r, os.path.join(d, experiment.run_name(p) + ".json"))
+    experiment.write_table(d)
+
+
+def test_the_write_up_states_what_the_runs_say(tmp_path, template):
+    dirs = {n: str(tmp_path / n) for n in ("main", "rho", "sensitivity")}
+    fake_runs(template, dirs["main"], [
+        ("dvf", "2", "deterministic", 0.2, None, 500, 3000.0, 30),
+        ("il", "2", "deterministic", 0.2, None, 5000, 3100.0, 30),
+        ("optdrl", "2", "deterministic", 0.2, None, 500, 3000.0, 30),
+        ("fmq", "2", "deterministic", 0.2, None, None, 3000.0, 30)])
+    fake_runs(template, dirs["rho"], [("il", "2", "full", r, None, 1000 if r < 0.3 else None, 3000.0, 5)
+                                      for r in results.RHOS])
+    fake_runs(template, dirs["sensitivity"], [
+        ("dvf", "2", "deterministic", 0.2, {"DRL_GAMMA16": v}, 500, 3000.0, 10) for v in ("32768U", "58982U")])
+    doc = tmp_path / "results.md"
+    written = results.write(dirs, str(doc), str(tmp_path / "fig"), side_runs=5, with_memory=False)
+    text = doc.read_text()
+    assert written[0] == str(doc) and all(os.path.exists(w) for w in written)
+    assert "30 to 30 runs per learner and setting, not the protocol's 2,000" in text
+    assert "| DVF | Setting 2 | 30 | 100.0 % [88.6, 100.0] | 500 " in text
+    assert "| FMQ | Setting 2 | 30 | 0.0 % [0.0, 11.4] | not reached |" in text
+    assert "DVF converges faster than IL (p = " in text and "spends less energy (-100 " in text
+    assert "DVF converges neither faster nor slower than OptDRL" in text
+    assert "DVF converges faster than FMQ" in text
+    assert "- Setting 2: IL, DVF, OptDRL in every run; FMQ never." in text
+    row = [l for l in text.splitlines() if l.startswith("| IL | ") and "(n=5)" in l][0]
+    assert row.count("100.0 %") == 3 and row.count("0.0 % [0.0, 43.4] (n=5)") == 2     # rho 0, 0.1, 0.2; 0.3, 0.4
+    assert "| discount factor gamma | DVF | 0.5: 100.0 % [72.2, 100.0], median 500 (n=10) |" in text
+    assert os.path.isfile(tmp_path / "fig" / "main" / "report.md")
+
+
+def test_a_results_directory_that_is_a_file_is_refused_before_anything_runs(tmp_path):
+    (tmp_path / "f").write_text("")
+    done = subprocess.run([LIGHTGRID, "results", "--out", str(tmp_path / "f")], capture_output=True, text=True)
+    assert done.returncode == 2 and "--out" in done.stderr and "is a file" in done.stderr
+    done = subprocess.run([LIGHTGRID, "results", "--write-only", "--out", str(tmp_path / "none"),
+                           "--doc", str(tmp_path / "r.md"), "--figures", str(tmp_path / "fig")],
+                          capture_output=True, text=True)
+    assert done.returncode == 2 and "holds no runs.parquet: run the sweeps first" in done.stderr
+    assert not os.path.exists(tmp_path / "r.md")

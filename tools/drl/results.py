@@ -1,0 +1,329 @@
+"""docs/results.md: the thesis's protocol (issue 11, item 5), run by
+`lightgrid results` as three sweeps and written up with the numbers:
+
+- main: every learner on the deterministic Settings 1-4, 2,000 runs each;
+- rho: IL, DVF, OptDRL and FMQ in the fully stochastic room of Setting 2,
+  rho 0.1 to 0.4 (rho 0 is the deterministic room of the main sweep), 200
+  runs per point;
+- sensitivity: every learner on Setting 2 at each value of gamma, the alpha
+  floor and the epsilon floor (report.STUDIES), 200 runs per point.
+
+Each sweep's results sit in their own directory under --out, so a rerun
+reuses every current result and runs only what is missing or stale (a
+larger --runs adds seeds). The write-up is report.write_report's tables and
+figures per sweep (docs/results/<sweep>/) and docs/results.md, whose last
+section compares the learners with tests, not by eye: a Wilson interval on
+every share, a rank test on the iterations to converge (a run that never
+converged counts as slower than every one that did) and a normal interval on
+the difference of mean energies."""
+
+import math
+import os
+import subprocess
+import sys
+import time
+
+from . import experiment, learners, paths, report
+
+ITERATIONS = 60000
+MAIN_RUNS = 2000
+SIDE_RUNS = 200
+SETTINGS = ("1", "2", "3", "4")
+SIDE_SETTING = "2"
+RHO_LEARNERS = ("il", "dvf", "optdrl", "fmq")
+RHOS = (0.1, 0.2, 0.3, 0.4)
+CLAIM = ("dvf", ("il", "optdrl", "fmq"))      # the thesis: DVF beats these in speed and energy
+SIGNIFICANT = 0.05
+
+
+class ResultsError(experiment.ExperimentError):
+    pass
+
+
+def plan(main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS):
+    """[(sweep name, lightgrid sweep arguments)]: the protocol's sweeps."""
+    everyone = learners.names()
+    sweeps = [("main", ["-a", ",".join(everyone), "-s", ",".join(SETTINGS), "--runs", str(main_runs)]),
+              ("rho", ["-a", ",".join(RHO_LEARNERS), "-s", SIDE_SETTING, "-e", "full",
+                       "--rho", ",".join("%g" % r for r in RHOS), "--runs", str(side_runs)])]
+    for study, _, _, _, values in report.STUDIES:
+        takers = {}                        # a study's -D name: the learners that take it under that name
+        for a in everyone:
+            name = learners.get(a).studies.get(study)
+            if name:
+                takers.setdefault(name, []).append(a)
+        for name, algs in takers.items():
+            sweeps.append(("sensitivity", ["-a", ",".join(algs), "-s", SIDE_SETTING, "--runs", str(side_runs),
+                                           "--param", "%s=%s" % (name, values)]))
+    return [(n, args + ["-n", str(iterations)]) for n, args in sweeps]
+
+
+def run(out_root, main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS, workers=None,
+        scheduler=None, quiet=False):
+    """Runs every sweep of the plan (each a `lightgrid sweep`, which reuses
+    current results); returns {sweep name: its results directory}."""
+    dirs = {}
+    for name, args in plan(main_runs, side_runs, iterations):
+        d = os.path.join(out_root, name)
+        cmd = [sys.executable, "-c", "from drl.cli import main; main()", "sweep", "-o", d, "--json"] + args
+        if workers:
+            cmd += ["-j", str(workers)]
+        if scheduler:
+            cmd += ["--scheduler", scheduler]
+        if quiet:
+            cmd.append("-q")
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+            [os.path.join(paths.ROOT, "tools")] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+        t0 = time.time()
+        done = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL)
+        if done.returncode != 0:
+            raise ResultsError("the %s sweep (lightgrid sweep %s) failed with exit %d; the runs it finished "
+                               "are in %s, and the same command resumes from them"
+                               % (name, " ".join(args), done.returncode, d))
+        if not quiet:
+            print("lightgrid results: the %s sweep took %.0f s" % (name, time.time() - t0), file=sys.stderr)
+        dirs[name] = d
+    return dirs
+
+
+# --- statistics ----------------------------------------------------------------------
+
+def rank_test(a, b):
+    """Two-sided Mann-Whitney U test of samples a and b (normal
+    approximation with the tie correction): (p value, the probability that
+    a draw of a is below a draw of b, ties counting half)."""
+    import numpy as np
+    import pandas as pd
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    n1, n2 = len(a), len(b)
+    if n1 == 0 or n2 == 0:
+        return (math.nan, math.nan)
+    ranks = pd.Series(np.concatenate([a, b])).rank().to_numpy()
+    u = ranks[:n1].sum() - n1 * (n1 + 1) / 2          # pairs (x in a, y in b) with x > y, ties half
+    below = 1.0 - u / (n1 * n2)
+    n = n1 + n2
+    _, counts = np.unique(np.concatenate([a, b]), return_counts=True)
+    var = n1 * n2 / 12.0 * ((n + 1) - (counts ** 3 - counts).sum() / (n * (n - 1)))
+    if var <= 0:
+        return (1.0, below)
+    z = (u - n1 * n2 / 2.0) / math.sqrt(var)
+    return (math.erfc(abs(z) / math.sqrt(2)), below)
+
+
+def _time_to_converge(frame):
+    """Iterations to converge per run, inf for a run that did not."""
+    return [float(t) if c else math.inf for c, t in zip(frame["converged"], frame["convergence_iteration"])]
+
+
+def _runs(d):
+    import pandas as pd
+    path = os.path.join(d, "runs.parquet")
+    if not os.path.isfile(path):
+        raise ResultsError("%s holds no runs.parquet: run the sweeps first (lightgrid results)" % d)
+    runs = pd.read_parquet(path)
+    runs["defines"] = runs["defines"].fillna("")
+    return runs
+
+
+def _at(frame, names, value=None):
+    """The runs built with one of the -D parameters `names` (at `value`)."""
+    def hit(text):
+        d = report.defines_dict(text)
+        return any(n in d and (value is None or report.define_value(d[n]) == value) for n in names)
+    return frame[frame["defines"].map(hit)] if len(frame) else frame
+
+
+def _share(frame):
+    k, n = int(frame["converged"].sum()), len(frame)
+    lo, hi = report.wilson(k, n)
+    return "%.1f %% [%.1f, %.1f]" % (100.0 * k / n, 100 * lo, 100 * hi) if n else "-"
+
+
+def _median(frame):
+    """The median iterations to converge over all runs (a run that never
+    converged is slower than any that did), or 'not reached' when fewer
+    than half converged; with the quartiles of the converged runs."""
+    times = sorted(_time_to_converge(frame))
+    if not times:
+        return "-"
+    med = times[(len(times) - 1) // 2] if len(times) % 2 else 0.5 * (times[len(times) // 2 - 1] + times[len(times) // 2])
+    done = [t for t in times if t != math.inf]
+    iqr = ""
+    if done:
+        q = lambda f: done[min(len(done) - 1, int(f * (len(done) - 1) + 0.5))]   # noqa: E731
+        iqr = " (IQR of converged runs %s-%s)" % (format(int(q(0.25)), ","), format(int(q(0.75)), ","))
+    return ("not reached" if med == math.inf else format(int(med), ",")) + iqr
+
+
+def _energy(frame):
+    m, lo, hi = report.mean_interval(list(frame["energy_joules_total"]))
+    return "-" if math.isnan(m) else ("%.0f J" % m) + ("" if math.isnan(lo) else " ± %.0f" % ((hi - lo) / 2))
+
+
+def compare(a, b):
+    """What the tests say of learner runs a against b (same condition):
+    {"faster": True/False/None (no significant difference), "p", "below",
+    "energy_diff": (mean a - mean b, half-width of its 95 % interval) or None}."""
+    p, below = rank_test(_time_to_converge(a), _time_to_converge(b))
+    faster = None if not p < SIGNIFICANT else below > 0.5
+    ea = [float(x) for x in a["energy_joules_total"] if x == x]
+    eb = [float(x) for x in b["energy_joules_total"] if x == x]
+    energy = None
+    if len(ea) > 1 and len(eb) > 1:
+        ma, la, _ = report.mean_interval(ea)
+        mb, lb, _ = report.mean_interval(eb)
+        energy = (ma - mb, math.hypot(ma - la, mb - lb))
+    return {"faster": faster, "p": p, "below": below, "energy_diff": energy}
+
+
+# --- the write-up ----------------------------------------------------------------------
+
+def _table(out, header, rows):
+    out.append("| " + " | ".join(header) + " |")
+    out.append("|" + "---|" * len(header))
+    out.extend("| " + " | ".join(r) + " |" for r in rows)
+    out.append("")
+
+
+def _phrase(c, a, b):
+    ta, tb = learners.get(a).title, learners.get(b).title
+    if c["faster"] is None:
+        speed = "converges neither faster nor slower than %s (rank test p = %.2g)" % (tb, c["p"])
+    else:
+        speed = "converges %s than %s (p = %.2g; a %s run is the faster of a pair with probability %.2f)" % (
+            "faster" if c["faster"] else "slower", tb, c["p"], ta, c["below"])
+    if c["energy_diff"] is None:
+        return speed + "; energy unknown"
+    d, half = c["energy_diff"]
+    verdict = "less" if d + half < 0 else "more" if d - half > 0 else "no clearly different"
+    return speed + "; spends %s energy (%+.0f ± %.0f J a run)" % (verdict, d, half)
+
+
+def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
+    """docs/results.md from the sweeps' directories, with each sweep's full
+    report (report.write_report; the main one's memory table with_memory)
+    under figures_dir/<sweep>/. Returns the files written."""
+    for d in dirs.values():
+        _runs(d)                           # every sweep's table is there before anything is written
+    written = []
+    for name, d in dirs.items():
+        written += report.write_report(d, os.path.join(figures_dir, name), with_memory=with_memory and name == "main")
+    rel = os.path.relpath(figures_dir, os.path.dirname(os.path.abspath(doc)))
+    main = _runs(dirs["main"])
+    sizes = main.groupby(["algorithm", "setting"]).size()
+    out = ["# Results", "",
+           "Part of the [README](../README.md). Made by `lightgrid results` (`make results`): the runs of the "
+           "thesis's protocol in the simulator, the same nesC code as on the Mica2, ideal channel, "
+           "%s iterations a run, convergence read on the greedy policy's evaluation phases (every %d iterations "
+           "and at the end, %d iterations each; spec, Metrics). Every share carries its Wilson 95 %% interval "
+           "and every figure its sample size. The full tables and figures of each sweep are in "
+           "[main](%s/main/report.md), [rho](%s/rho/report.md) and [sensitivity](%s/sensitivity/report.md)."
+           % (format(ITERATIONS, ","), experiment.EVALUATE_EVERY, experiment.EVALUATE_STEPS, rel, rel, rel), ""]
+    if sizes.min() < MAIN_RUNS:
+        out += ["**Sample size.** These tables hold %d to %d runs per learner and setting, not the protocol's "
+                "%s: `lightgrid results` at its defaults adds the missing seeds to the same directories, "
+                "reusing every run already made." % (sizes.min(), sizes.max(), format(MAIN_RUNS, ",")), ""]
+    out += ["## Every learner, deterministic Settings 1-4", "",
+            "Runs converged by the end, iterations to converge and the 5 motes' energy over the run "
+            "(mean ± 95 % interval).", ""]
+    order = sorted(main["algorithm"].unique(), key=learners.rank)
+    settings = sorted(main["setting"].unique(), key=str)
+    rows = []
+    for a in order:
+        for s in settings:
+            f = main[(main["algorithm"] == a) & (main["setting"] == s)]
+            if len(f):
+                rows.append([learners.get(a).title, str(f["setting_name"].iloc[0]), str(len(f)), _share(f),
+                             _median(f), _energy(f)])
+    _table(out, ["learner", "setting", "runs", "converged", "median iterations to converge", "energy"], rows)
+
+    reach = []
+    for s in settings:
+        f = main[main["setting"] == s]
+        groups = {"in every run": [], "in at least 95 % of runs": [], "in some runs": [], "never": []}
+        for a in order:
+            g = f[f["algorithm"] == a]
+            if not len(g):
+                continue
+            share = g["converged"].mean()
+            key = ("in every run" if share == 1 else "in at least 95 % of runs" if share >= 0.95 else
+                   "in some runs" if share > 0 else "never")
+            groups[key].append(learners.get(a).title + ("" if share in (0, 1) else " (%s)" % _share(g)))
+        reach.append("- %s: %s." % (str(f["setting_name"].iloc[0]), "; ".join(
+            "%s %s" % (", ".join(who), how) for how, who in groups.items() if who)))
+
+    rho_rows = []
+    if "rho" in dirs:
+        rho = _runs(dirs["rho"])
+        base = main[(main["setting"] == SIDE_SETTING)]
+        for a in [x for x in order if x in RHO_LEARNERS]:
+            cells = [learners.get(a).title]
+            b = base[base["algorithm"] == a].sort_values("seed").head(side_runs)
+            cells.append(_share(b) + " (n=%d)" % len(b))
+            for r in RHOS:
+                f = rho[(rho["algorithm"] == a) & ((rho["rho"] - r).abs() < 1e-9)]
+                cells.append(_share(f) + " (n=%d)" % len(f) if len(f) else "-")
+            rho_rows.append(cells)
+        out += ["## Convergence against rho, fully stochastic room, Setting %s" % SIDE_SETTING, "",
+                "Runs converged by the end; rho 0 is the deterministic room (the main sweep's first seeds).", ""]
+        _table(out, ["learner", "rho 0"] + ["rho %g" % r for r in RHOS], rho_rows)
+
+    sens_rows = []
+    if "sensitivity" in dirs:
+        sens = _runs(dirs["sensitivity"])
+        for study, title, names, label, values in report.STUDIES:
+            for a in order:
+                g = _at(sens[sens["algorithm"] == a], names)
+                if not len(g):
+                    continue
+                cells = [title, learners.get(a).title]
+                for v in values.split(","):
+                    h = _at(g, names, int(v))
+                    cells.append("%s: %s, median %s (n=%d)" % (label(int(v)), _share(h), _median(h).split(" (")[0],
+                                                               len(h)))
+                sens_rows.append(cells)
+        out += ["## Sensitivity, Setting %s, deterministic room" % SIDE_SETTING, "",
+                "One parameter changed at a time from the learners' defaults; runs converged and median "
+                "iterations to converge at each value.", ""]
+        _table(out, ["parameter", "learner", "first value", "second value"], sens_rows)
+
+    out += ["## What the numbers say", "", "Who reaches the optimum (converged by the end), by setting:", ""] + \
+        reach + [""]
+    dvf, others = CLAIM
+    out += ["The thesis's claim, DVF against %s in convergence speed and energy (rank test on the iterations "
+            "to converge, significant below p = %g; energy as the difference of means):"
+            % (", ".join(learners.get(o).title for o in others), SIGNIFICANT), ""]
+    wins = 0
+    tried = 0
+    for s in settings:
+        f = main[main["setting"] == s]
+        d = f[f["algorithm"] == dvf]
+        if not len(d):
+            continue
+        for o in others:
+            g = f[f["algorithm"] == o]
+            if not len(g):
+                continue
+            c = compare(d, g)
+            tried += 1
+            wins += bool(c["faster"]) and c["energy_diff"] is not None and sum(c["energy_diff"]) < 0
+            out.append("- %s: DVF %s." % (str(f["setting_name"].iloc[0]), _phrase(c, dvf, o)))
+    out += ["", "DVF is both significantly faster and cheaper in %d of these %d comparisons on the default "
+            "parameters." % (wins, tried), ""]
+    if "sensitivity" in dirs:
+        sens = _runs(dirs["sensitivity"])
+        lines = []
+        for study, title, names, label, values in report.STUDIES:
+            for v in values.split(","):
+                d = _at(sens[sens["algorithm"] == dvf], names, int(v))
+                for o in others:
+                    g = _at(sens[sens["algorithm"] == o], names, int(v))
+                    if len(d) and len(g):
+                        lines.append("- %s %s: DVF %s." % (title, label(int(v)), _phrase(compare(d, g), dvf, o)))
+        if lines:
+            out += ["And under the sensitivity study's parameters (Setting %s, %d runs a point):"
+                    % (SIDE_SETTING, side_runs), ""] + lines + [""]
+    os.makedirs(os.path.dirname(os.path.abspath(doc)), exist_ok=True)
+    with open(doc, "w") as fh:
+        fh.write("\n".join(out))
+    return [doc] + written
