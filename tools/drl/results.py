@@ -236,6 +236,10 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
                 rows.append([learners.get(a).title, str(f["setting_name"].iloc[0]), str(len(f)), _share(f),
                              _median(f), _energy(f)])
     _table(out, ["learner", "setting", "runs", "converged", "median iterations to converge", "energy"], rows)
+    unknown = [learners.get(a).title for a in order if not learners.get(a).mica2]
+    if unknown:
+        out += ["%s: no Mica2 image (its tables do not fit), so its CPU's energy is unknown and no total is given."
+                % ", ".join(unknown), ""]
 
     reach = []
     for s in settings:
