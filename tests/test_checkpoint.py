@@ -130,7 +130,9 @@ def il_app():
 
 @pytest.mark.slow
 def test_a_rebooted_mote_resumes_and_the_team_still_converges():
-    r = experiment.run(experiment.params("il", "2", iterations=6000, reboot="2:3000"))
+    # Without evaluation phases: the one after iteration 3,000 would give the
+    # mote time to finish that iteration's checkpoint before the reboot.
+    r = experiment.run(experiment.params("il", "2", iterations=6000, reboot="2:3000", evaluate_every=0))
     motes = {m["mote"]: m["final_report"] for m in r["motes"]}
     # the last checkpoint before the reboot is the one of iteration 2,500
     assert motes[2]["resumed"] == 2500
