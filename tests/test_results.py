@@ -78,7 +78,7 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     written = results.write(dirs, str(doc), str(tmp_path / "fig"), side_runs=5, with_memory=False)
     text = doc.read_text()
     assert written[0] == str(doc) and all(os.path.exists(w) for w in written)
-    assert "30 to 30 runs per learner and setting, not the protocol's 2,000" in text
+    assert "hold 30 runs per learner and setting, not the protocol's 2,000" in text
     assert "| DVF | Setting 2 | 30 | 100.0 % [88.6, 100.0] | 500 " in text
     assert "| FMQ | Setting 2 | 30 | 0.0 % [0.0, 11.4] | not reached |" in text
     assert "DVF converges faster than IL (p = " in text and "spends less energy (-100 " in text

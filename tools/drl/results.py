@@ -157,7 +157,13 @@ def _median(frame):
 
 def _energy(frame):
     m, lo, hi = report.mean_interval(list(frame["energy_joules_total"]))
-    return "-" if math.isnan(m) else ("%.0f J" % m) + ("" if math.isnan(lo) else " ± %.0f" % ((hi - lo) / 2))
+    return "-" if math.isnan(m) else (format(int(round(m)), ",") + " J") + ("" if math.isnan(lo) else " ± %s" % _half(
+        (hi - lo) / 2))
+
+
+def _half(x):
+    """An interval's half-width, to a tenth below 10."""
+    return "%.1f" % x if x < 10 else "%.0f" % x
 
 
 def compare(a, b):
@@ -196,7 +202,7 @@ def _phrase(c, a, b):
         return speed + "; energy unknown"
     d, half = c["energy_diff"]
     verdict = "less" if d + half < 0 else "more" if d - half > 0 else "no clearly different"
-    return speed + "; spends %s energy (%+.0f ± %.0f J a run)" % (verdict, d, half)
+    return speed + "; spends %s energy (%+.0f ± %s J a run)" % (verdict, d, _half(half))
 
 
 def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
@@ -220,11 +226,14 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
            "[main](%s/main/report.md), [rho](%s/rho/report.md) and [sensitivity](%s/sensitivity/report.md)."
            % (format(ITERATIONS, ","), experiment.EVALUATE_EVERY, experiment.EVALUATE_STEPS, rel, rel, rel), ""]
     if sizes.min() < MAIN_RUNS:
-        out += ["**Sample size.** These tables hold %d to %d runs per learner and setting, not the protocol's "
+        held = "%d" % sizes.min() if sizes.min() == sizes.max() else "%d to %d" % (sizes.min(), sizes.max())
+        out += ["**Sample size.** These tables hold %s runs per learner and setting, not the protocol's "
                 "%s: `lightgrid results` at its defaults adds the missing seeds to the same directories, "
-                "reusing every run already made." % (sizes.min(), sizes.max(), format(MAIN_RUNS, ",")), ""]
+                "reusing every run already made." % (held, format(MAIN_RUNS, ",")), ""]
     out += ["## Every learner, deterministic Settings 1-4", "",
-            "Runs converged by the end, iterations to converge and the 5 motes' energy over the run "
+            "Runs converged by the end; iterations to converge, the median over all runs (one that never "
+            "converged counts as slower than any that did, so the median is 'not reached' when fewer than half "
+            "converged) with the quartiles of the converged runs; the 5 motes' energy over the run "
             "(mean ± 95 % interval).", ""]
     order = sorted(main["algorithm"].unique(), key=learners.rank)
     settings = sorted(main["setting"].unique(), key=str)
