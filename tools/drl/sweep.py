@@ -132,8 +132,11 @@ def connect(scheduler=None, workers=None, timeout=10):
             raise SweepError("the Dask scheduler at %s has no worker after %g s (start them with `dask worker %s`)"
                              % (scheduler, timeout, scheduler))
         return client, None
+    # Workers log at CRITICAL only: closing the cluster after a long sweep can
+    # make a worker print a heartbeat CommClosedError traceback, noise once
+    # every result is in; a run's own error comes back with its future.
     cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
