@@ -310,6 +310,12 @@ def print_summary(s, out):
     if s["median_convergence_iteration"] is not None:
         line += ", median convergence at iteration %d (mean %.0f)" % (
             s["median_convergence_iteration"], s["mean_convergence_iteration"])
+    if s.get("evaluate_every"):
+        online = s["online_converged_fraction"]
+        line += "; read on the greedy policy, played every %d iterations for %d (online criterion: %d of %d)" % (
+            s["evaluate_every"], s["evaluate_steps"], round(online * s["runs"]), s["runs"])
+    else:
+        line += "; online criterion (no evaluation phases)"
     print(line)
     print("optimal joint actions: %s" % ", ".join(s["optimal_joint_actions"]))
     finals = ", ".join("%s x%d" % kv for kv in s["greedy_joint_actions"].items())
