@@ -506,9 +506,9 @@ def _fmt(v, fmt="%.1f"):
     return "-" if _nan(v) else fmt % v
 
 
-def _pct_ci(k, n):
+def _pct_ci(k, n, unit=""):
     lo, hi = wilson(k, n)
-    return "%.1f [%.1f, %.1f]" % (100.0 * k / n, 100 * lo, 100 * hi) if n else "-"
+    return "%.1f%s [%.1f, %.1f]" % (100.0 * k / n, unit, 100 * lo, 100 * hi) if n else "-"
 
 
 def _mean_ci(m, scale=100.0, fmt="%.1f"):

@@ -116,13 +116,10 @@ def _time_to_converge(frame):
 
 
 def _runs(d):
-    import pandas as pd
-    path = os.path.join(d, "runs.parquet")
-    if not os.path.isfile(path):
-        raise ResultsError("%s holds no runs.parquet: run the sweeps first (lightgrid results)" % d)
-    runs = pd.read_parquet(path)
-    runs["defines"] = runs["defines"].fillna("")
-    return runs
+    """A sweep's runs.parquet as report reads it (conditions normalised)."""
+    if not os.path.isfile(os.path.join(d, experiment.TABLE)):
+        raise ResultsError("%s holds no %s: run the sweeps first (lightgrid results)" % (d, experiment.TABLE))
+    return report.load_runs(d)[0]
 
 
 def _at(frame, names, value=None):
@@ -134,9 +131,7 @@ def _at(frame, names, value=None):
 
 
 def _share(frame):
-    k, n = int(frame["converged"].sum()), len(frame)
-    lo, hi = report.wilson(k, n)
-    return "%.1f %% [%.1f, %.1f]" % (100.0 * k / n, 100 * lo, 100 * hi) if n else "-"
+    return report._pct_ci(int(frame["converged"].sum()), len(frame), unit=" %")
 
 
 def _median(frame):
@@ -150,8 +145,8 @@ def _median(frame):
     done = [t for t in times if t != math.inf]
     iqr = ""
     if done:
-        q = lambda f: done[min(len(done) - 1, int(f * (len(done) - 1) + 0.5))]   # noqa: E731
-        iqr = " (IQR of converged runs %s-%s)" % (format(int(q(0.25)), ","), format(int(q(0.75)), ","))
+        _, q25, q75, _ = report._median_iqr(done)     # as report.md gives them
+        iqr = " (IQR of converged runs %s-%s)" % (format(int(q25), ","), format(int(q75), ","))
     return ("not reached" if med == math.inf else format(int(med), ",")) + iqr
 
 
@@ -172,24 +167,13 @@ def compare(a, b):
     "energy_diff": (mean a - mean b, half-width of its 95 % interval) or None}."""
     p, below = rank_test(_time_to_converge(a), _time_to_converge(b))
     faster = None if not p < SIGNIFICANT else below > 0.5
-    ea = [float(x) for x in a["energy_joules_total"] if x == x]
-    eb = [float(x) for x in b["energy_joules_total"] if x == x]
-    energy = None
-    if len(ea) > 1 and len(eb) > 1:
-        ma, la, _ = report.mean_interval(ea)
-        mb, lb, _ = report.mean_interval(eb)
-        energy = (ma - mb, math.hypot(ma - la, mb - lb))
+    ma, la, _ = report.mean_interval(list(a["energy_joules_total"]))
+    mb, lb, _ = report.mean_interval(list(b["energy_joules_total"]))
+    energy = None if math.isnan(la) or math.isnan(lb) else (ma - mb, math.hypot(ma - la, mb - lb))
     return {"faster": faster, "p": p, "below": below, "energy_diff": energy}
 
 
 # --- the write-up ----------------------------------------------------------------------
-
-def _table(out, header, rows):
-    out.append("| " + " | ".join(header) + " |")
-    out.append("|" + "---|" * len(header))
-    out.extend("| " + " | ".join(r) + " |" for r in rows)
-    out.append("")
-
 
 def _phrase(c, a, b):
     ta, tb = learners.get(a).title, learners.get(b).title
@@ -244,7 +228,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
             if len(f):
                 rows.append([learners.get(a).title, str(f["setting_name"].iloc[0]), str(len(f)), _share(f),
                              _median(f), _energy(f)])
-    _table(out, ["learner", "setting", "runs", "converged", "median iterations to converge", "energy"], rows)
+    report._md_table_to(out, ["learner", "setting", "runs", "converged", "median iterations to converge", "energy"], rows)
     unknown = [learners.get(a).title for a in order if not learners.get(a).mica2]
     if unknown:
         out += ["%s: no Mica2 image (its tables do not fit), so its CPU's energy is unknown and no total is given."
@@ -279,7 +263,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
             rho_rows.append(cells)
         out += ["## Convergence against rho, fully stochastic room, Setting %s" % SIDE_SETTING, "",
                 "Runs converged by the end; rho 0 is the deterministic room (the main sweep's first seeds).", ""]
-        _table(out, ["learner", "rho 0"] + ["rho %g" % r for r in RHOS], rho_rows)
+        report._md_table_to(out, ["learner", "rho 0"] + ["rho %g" % r for r in RHOS], rho_rows)
 
     sens_rows = []
     if "sensitivity" in dirs:
@@ -298,7 +282,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
         out += ["## Sensitivity, Setting %s, deterministic room" % SIDE_SETTING, "",
                 "One parameter changed at a time from the learners' defaults; runs converged and median "
                 "iterations to converge at each value.", ""]
-        _table(out, ["parameter", "learner", "first value", "second value"], sens_rows)
+        report._md_table_to(out, ["parameter", "learner", "first value", "second value"], sens_rows)
 
     out += ["## What the numbers say", "", "Who reaches the optimum (converged by the end), by setting:", ""] + \
         reach + [""]
@@ -324,7 +308,6 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     out += ["", "DVF is both significantly faster and cheaper in %d of these %d comparisons on the default "
             "parameters." % (wins, tried), ""]
     if "sensitivity" in dirs:
-        sens = _runs(dirs["sensitivity"])
         lines = []
         for study, title, names, label, values in report.STUDIES:
             for v in values.split(","):
