@@ -4,7 +4,7 @@
 #   make deps    install the toolchain and Python packages (as root, idempotent)
 #   make sim     build every simulator application
 #   make mica2   build every Mica2 firmware and the simavr harness
-#   make test    run the test suite
+#   make test    run the test suite (TEST_JOBS=N workers; one per core by default)
 #   make test-quick  the suite less its long statistical and chip runs (-m 'not slow')
 #   make bench   simulator speed figures (light-grid runs, events per second)
 #   make results the thesis's protocol and docs/results.md (hours; RUNS=200 SIDE_RUNS=50 for a sample)
@@ -44,11 +44,16 @@ mica2:
 	@$(MAKE) -s -C apps/RoomNode mica2
 	@$(MAKE) -s -C $(HARNESS)
 
+# Test files spread over one worker per core (pytest-xdist); a file's tests
+# stay on one worker, so its module fixtures run once. TEST_JOBS=0: no workers.
+TEST_JOBS ?= $(shell nproc)
+PYTEST := $(PYTHON) -m pytest tests -q -n $(TEST_JOBS) --dist loadfile
+
 test:
-	$(PYTHON) -m pytest tests -q
+	$(PYTEST)
 
 test-quick:
-	$(PYTHON) -m pytest tests -q -m 'not slow'
+	$(PYTEST) -m 'not slow'
 
 bench:
 	scripts/lightgrid bench

@@ -9,6 +9,7 @@ import os
 import re
 import subprocess
 
+from drl import paths
 from tinyos import serial
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
@@ -30,9 +31,16 @@ def run(cmd, cwd=None, env=None):
     return subprocess.run(cmd, cwd=cwd, env=full_env, capture_output=True, text=True)
 
 
+def run_make(args, cwd=None, env=None):
+    """`make ARGS` in cwd under the tools' build lock: tests run in parallel
+    (pytest -n) and builds share directories, as every tool's builds do."""
+    with paths.build_lock():
+        return run(["make"] + list(args), cwd=cwd, env=env)
+
+
 def make(app, *goals, env=None):
     """Runs make in apps/<app>; returns the CompletedProcess."""
-    return run(["make"] + list(goals), cwd=os.path.join(APPS, app), env=env)
+    return run_make(goals, cwd=os.path.join(APPS, app), env=env)
 
 
 class Build:
@@ -56,7 +64,7 @@ def build_mica2(app, builddir=None, cflags=""):
 
 
 def build_harness():
-    done = run(["make"], cwd=HARNESS_DIR)
+    done = run_make([], cwd=HARNESS_DIR)
     if done.returncode != 0:
         raise RuntimeError("building mica2-run failed:\n%s%s" % (done.stdout, done.stderr))
     return HARNESS

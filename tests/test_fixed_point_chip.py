@@ -8,11 +8,11 @@ import ctypes
 import os
 import re
 import struct
-import subprocess
 
 import pytest
 
 from conftest import ROOT
+from mica2_helpers import run_make
 from drl import chip, learners, memory, testbed
 
 APP = os.path.join(ROOT, "apps", "tests", "TestLearnerReplay")
@@ -57,9 +57,9 @@ def setting_of(learner):
 
 def build(learner, target):
     words = ["DRL=%s" % learner, "SETTING=%s" % setting_of(learner), "DEFINES=%s" % DEFINES]
-    done = subprocess.run(["make", "-s", target] + words, cwd=APP, capture_output=True, text=True)
+    done = run_make(["-s", target] + words, cwd=APP)
     assert done.returncode == 0, done.stderr
-    where = subprocess.run(["make", "-s", "builddir"] + words, cwd=APP, capture_output=True, text=True)
+    where = run_make(["-s", "builddir"] + words, cwd=APP)
     return os.path.join(where.stdout.strip(), target)
 
 

@@ -4,17 +4,17 @@ packet simulator's charge tables; what happens without one."""
 
 import os
 import shutil
-import subprocess
 
 import pytest
 
 from drl import handlers, paths, simrun
+from mica2_helpers import run_make
 
 BLINK = os.path.join(paths.ROOT, "apps", "Blink")
 
 
 def make(app_dir, *goals):
-    return subprocess.run(["make", "-s"] + list(goals), cwd=app_dir, capture_output=True, text=True)
+    return run_make(["-s"] + list(goals), cwd=app_dir)
 
 
 @pytest.fixture(scope="module")

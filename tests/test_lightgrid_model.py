@@ -14,6 +14,7 @@ from fractions import Fraction
 import pytest
 
 from drl import room
+from mica2_helpers import run_make
 
 SETTINGS = (1, 2, 3, 4)
 SETTINGS_DIR = room.SETTINGS_DIR
@@ -498,6 +499,6 @@ def test_generator_refuses_a_broken_setting(tmp_path):
 def test_library_compiles_for_avr():
     if not shutil.which("avr-gcc"):
         pytest.skip("avr-gcc not installed")
-    done = subprocess.run(["make", "-s", "-C", room.LIB_DIR, "avr-check"], capture_output=True, text=True)
+    done = run_make(["-s", "-C", room.LIB_DIR, "avr-check"])
     assert done.returncode == 0, done.stderr
     assert "warning" not in done.stderr

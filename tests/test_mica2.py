@@ -214,7 +214,7 @@ def test_serial_receive_ack_and_echo(harness, tmp_path):
     app.mkdir()
     for name, text in ECHO_APP.items():
         (app / name).write_text(text)
-    done = m2.run(["make", "mica2"], cwd=str(app))
+    done = m2.run_make(["mica2"], cwd=str(app))
     assert done.returncode == 0, done.stderr
     header = bytes.fromhex("ffff0001") + bytes([4, 0x22, 6])
     first = serial.frame(bytes([0x44, 5, 0]) + header + bytes([1, 2, 0x7E, 0x7D]))

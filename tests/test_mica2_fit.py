@@ -6,11 +6,11 @@ Mica2 build's refusals and install checks."""
 import concurrent.futures
 import os
 import re
-import subprocess
 
 import pytest
 
 from conftest import ROOT
+from mica2_helpers import run_make
 from drl import learners
 
 # Builds every learner's Mica2 image on every setting.
@@ -24,7 +24,7 @@ LIMIT = 3072
 
 
 def make(directory, *words):
-    return subprocess.run(["make", "-s"] + list(words), cwd=directory, capture_output=True, text=True)
+    return run_make(["-s"] + list(words), cwd=directory)
 
 
 def ram_of(done):

@@ -13,6 +13,7 @@ import time
 
 import pytest
 from conftest import ROOT, one_error_line, radio_counter_simapp, run
+from mica2_helpers import run_make
 
 LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
 SETTING2 = os.path.join(ROOT, "lib", "lightgrid", "settings", "setting2.conf")
@@ -45,7 +46,7 @@ def test_an_over_long_topology_line_is_refused_not_split(sim_app, tmp_path):
 
 
 def test_an_over_long_game_line_is_refused_not_split(tmp_path):
-    subprocess.run(["make", "-s", "-C", os.path.join(ROOT, "lib", "games")], check=True)
+    assert run_make(["-s", "-C", os.path.join(ROOT, "lib", "games")]).returncode == 0
     game = tmp_path / "g.game"
     base = open(os.path.join(ROOT, "lib", "games", "climbing.game")).read()
     game.write_text(base + "# " + "x" * 253 + "payoff.00 = 99\n")
@@ -139,7 +140,7 @@ def test_ctrl_c_says_how_many_runs_finished_and_a_rerun_resumes(tmp_path):
 def test_a_setting_whose_rewards_overflow_the_fixed_point_is_refused_at_build(tmp_path):
     big = tmp_path / "big.conf"
     big.write_text(open(SETTING2).read().replace("reward.lit_once = 60", "reward.lit_once = 300000"))
-    done = run(["make", "-s", "sim", "DRL=il", "SETTING=%s" % big], cwd=os.path.join(ROOT, "apps", "LightGrid"))
+    done = run_make(["-s", "sim", "DRL=il", "SETTING=%s" % big], cwd=os.path.join(ROOT, "apps", "LightGrid"))
     assert done.returncode != 0
     assert "the global reward's maximum reaches 29996340" in done.stderr and "8388607" in done.stderr
     one_error_line(run([LIGHTGRID, "run", "-s", str(big), "-n", "100", "--runs", "1", "--no-energy",

@@ -12,6 +12,7 @@ import sys
 import pytest
 
 from conftest import ROOT
+from mica2_helpers import run_make
 from drl import stack
 
 BLINK = os.path.join(ROOT, "apps", "Blink")
@@ -294,9 +295,8 @@ def test_an_image_whose_ram_and_stack_exceed_4096_bytes_fails_to_build(tmp_path)
     src.write_text(BALLAST)
 
     def build(n):
-        return subprocess.run(["make", "-s", "mica2", "BUILDDIR=%s" % (tmp_path / ("b%d" % n)),
-                               "MICA2_C_SOURCES=%s" % src, "CFLAGS=-DSTACK_TEST_BALLAST=%d" % n],
-                              cwd=BLINK, capture_output=True, text=True)
+        return run_make(["-s", "mica2", "BUILDDIR=%s" % (tmp_path / ("b%d" % n)),
+                         "MICA2_C_SOURCES=%s" % src, "CFLAGS=-DSTACK_TEST_BALLAST=%d" % n], cwd=BLINK)
     small = build(1)
     assert small.returncode == 0, small.stderr
     ram = int(re.search(r"^\s*(\d+) bytes in RAM$", small.stdout, re.M).group(1))

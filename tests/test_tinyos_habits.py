@@ -119,7 +119,7 @@ def frames_of(data):
 
 def test_serial_send_leaves_source_and_group_in_the_simulator(tmp_path):
     app = probe_app(tmp_path)
-    done = m2.run(["make", "sim"], cwd=str(app))
+    done = m2.run_make(["sim"], cwd=str(app))
     assert done.returncode == 0, done.stderr
     out = tmp_path / "serial"
     out.mkdir()
@@ -135,7 +135,7 @@ def test_serial_send_leaves_source_and_group_in_the_simulator(tmp_path):
 def test_serial_send_leaves_source_and_group_on_the_chip(tmp_path):
     m2.build_harness()
     app = probe_app(tmp_path)
-    done = m2.run(["make", "mica2"], cwd=str(app))
+    done = m2.run_make(["mica2"], cwd=str(app))
     assert done.returncode == 0, done.stderr
     result = m2.run_firmware(str(app / "build" / "mica2" / "main.exe"), 3000000)
     got = [msg for _, msg in m2.decode_stream(result.uart)]
@@ -148,7 +148,7 @@ def test_the_old_address_commands_are_gone(tmp_path, target):
     setAddress(group, addr) only, so a caller of the old one does not build."""
     app = probe_app(tmp_path, {"call ActiveMessageAddress.setAddress(0x5A, 0x0102);":
                                "call ActiveMessageAddress.setAmGroup(0x5A);"})
-    done = m2.run(["make", target], cwd=str(app))
+    done = m2.run_make([target], cwd=str(app))
     assert done.returncode != 0
     assert "setAmGroup" in done.stderr
 

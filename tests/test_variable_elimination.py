@@ -17,6 +17,8 @@ import subprocess
 
 import pytest
 
+from mica2_helpers import run_make
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 VE = os.path.join(ROOT, "lib", "drl", "ve")
 DRIVER = os.path.join(ROOT, "tests", "c", "ve_check.c")
@@ -670,7 +672,7 @@ def test_runtime_builds_in_a_nesc_module_for_the_mica2(tmp_path):
     (tmp_path / "Makefile").write_text(
         "COMPONENT=VeProbeAppC\nCFLAGS += -I%s\ninclude %s\n"
         % (VE, os.path.join(ROOT, "support", "make", "Makerules")))
-    res = subprocess.run(["make", "mica2"], cwd=str(tmp_path), capture_output=True, text=True)
+    res = run_make(["mica2"], cwd=str(tmp_path))
     assert res.returncode == 0, res.stdout + res.stderr
     assert "warning" not in (res.stdout + res.stderr).lower(), res.stdout + res.stderr
     assert (tmp_path / "build" / "mica2" / "main.exe").exists()
