@@ -122,7 +122,7 @@ def test_on_the_chip_a_mote_with_another_key_is_refused_and_the_others_carry_on(
     room, mote = testbed.build_mica2("il", 2, 40)
     _, stranger = testbed.build_mica2("il", 2, 40, key="00112233445566778899aabbccddeeff")
     assert stranger != mote
-    seconds = 1.0 + testbed.period_ms("il", 2) / 1024.0 * 44
+    seconds = 1.0 + testbed.period_ms("il", 2, image=mote) / 1024.0 * 44
     out = {}
     import tempfile
     with tempfile.TemporaryDirectory() as tmp:

@@ -255,7 +255,7 @@ def chip_reboot():
     """IL's testbed on mica2-net, checkpoints every 50 iterations, mote 2
     reset at about iteration 80."""
     room, mote = testbed.build_mica2("il", 2, CHIP_ITERATIONS, checkpoint=CHIP_EVERY)
-    period = testbed.period_ms("il", 2) / 1024
+    period = testbed.period_ms("il", 2, image=mote) / 1024
     seconds = 1.0 + period * (CHIP_ITERATIONS + 4)
     return testbed.run_chip(room, mote, 5, seconds, reboot=[(2, 1.0 + period * 80)], eeprom_out=[1, 2])
 

@@ -22,7 +22,7 @@ ENDURANCE = 100000          # writes per EEPROM cell (ATmega128 datasheet)
 
 def chip_costs(learner, setting=2):
     room, mote = testbed.build_mica2(learner, setting, CHIP_ITERATIONS, checkpoint=CHIP_EVERY)
-    period = testbed.period_ms(learner, setting)
+    period = testbed.period_ms(learner, setting, image=mote)
     seconds = 1.0 + period / 1024.0 * (CHIP_ITERATIONS + 4)
     run = testbed.run_chip(room, mote, 5, seconds, profile={1: chip.DEFAULT_CLASSES}, eeprom_out=[1])
     m = next(m for m in run["chip"]["per_mote"] if m["id"] == 1)

@@ -133,7 +133,7 @@ def _lightgrid_pair(learner, iterations, seeds=(1,)):
     sim_dir = testbed.build_sim(learner, 2, iterations)
     room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
     charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
-    seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
+    seconds = 1.0 + testbed.period_ms(learner, 2, image=mote_image) / 1024.0 * (iterations + 4)
 
     def sides(seed):
         sim = testbed.run_sim(sim_dir, 5, seconds, seed=seed, channel="radio", charges=charges)

@@ -43,7 +43,7 @@ def runs(learner, iterations=100, seeds=(1,)):
     sim_dir = testbed.build_sim(learner, 2, iterations)
     room_image, mote_image = testbed.build_mica2(learner, 2, iterations)
     charges = handlers.charge_file(simrun.handler_table(experiment.APP, {"DRL": learner, "SETTING": "2"}), sim_dir)
-    seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
+    seconds = 1.0 + testbed.period_ms(learner, 2, image=mote_image) / 1024.0 * (iterations + 4)
     return {"sim": [testbed.run_sim(sim_dir, 5, seconds, seed=s, channel="radio", charges=charges) for s in seeds],
             "chip": [testbed.run_chip(room_image, mote_image, 5, seconds, seed=s) for s in seeds]}
 

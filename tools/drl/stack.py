@@ -544,7 +544,7 @@ def measure(iterations=6, learners=TESTBED_LEARNERS, simple=SIMPLE_IMAGES):
         out[name] = (analyse(elf), max(m["stack_max_bytes"] for m in run["per_mote"]))
     for learner in learners:
         room, mote = testbed.build_mica2(learner, 2, 100)
-        seconds = 1.0 + testbed.period_ms(learner, 2) / 1024.0 * (iterations + 4)
+        seconds = 1.0 + testbed.period_ms(learner, 2, image=mote) / 1024.0 * (iterations + 4)
         run = testbed.run_chip(room, mote, 5, seconds)
         per = run["chip"]["per_mote"]
         out["room_node_%s" % learner] = (analyse(room), max(m["stack_max_bytes"] for m in per if m["id"] == 0))

@@ -168,12 +168,17 @@ def run_sim(sim_dir, motes, seconds, seed=1, boot_spread=0.05, channel="ideal", 
     return out
 
 
-def period_ms(learner, setting, auth=True):
+def period_ms(learner, setting, auth=True, image=None):
     """LIGHTGRID_PERIOD_MS of a Mica2 testbed build (binary ms), as the
     preprocessor works it out from LightGridPeriod.h and the learner's
-    LearnerConfig.h (authenticated radios need a longer period)."""
-    gen = os.path.join(experiment.APP_DIR, "build", "%s-%s-node%s" % (
-        learner, experiment.setting_label(str(setting)), "" if auth else "-noauth"), "gen")
+    LearnerConfig.h (authenticated radios need a longer period): the build
+    of the mote image `image` (its main.exe) when given, else the plain
+    build of learner, setting and auth."""
+    if image:
+        gen = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(image))), "gen")
+    else:
+        gen = os.path.join(experiment.APP_DIR, "build", "%s-%s-node%s" % (
+            learner, experiment.setting_label(str(setting)), "" if auth else "-noauth"), "gen")
     if not os.path.isdir(gen):
         raise TestbedError("no generated headers in %s: build the mote image first" % gen)
     inc = [os.path.join(paths.ROOT, "lib", "drl", learner), os.path.join(paths.ROOT, "lib", "drl"),
@@ -200,7 +205,7 @@ def measure(learner, setting, iterations=120, seed=1, skip=4):
     needs, room phase included)."""
     import numpy as np
     room_image, mote_image = build_mica2(learner, setting, iterations, seed=seed)
-    period = period_ms(learner, setting)
+    period = period_ms(learner, setting, image=mote_image)
     seconds = 1.0 + period / 1024.0 * (iterations + 4)
     run = run_chip(room_image, mote_image, 5, seconds, seed=seed,
                    profile={m: chip.DEFAULT_CLASSES for m in range(1, 6)})
