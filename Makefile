@@ -47,7 +47,7 @@ mica2:
 # Test files spread over one worker per core (pytest-xdist); a file's tests
 # stay on one worker, so its module fixtures run once. TEST_JOBS=0: no workers.
 TEST_JOBS ?= $(shell nproc)
-PYTEST := $(PYTHON) -m pytest tests -q -n $(TEST_JOBS) --dist loadfile
+PYTEST := $(PYTHON) -m pytest tests -q -n $(TEST_JOBS) --dist loadfile --no-loadscope-reorder
 
 test:
 	$(PYTEST)

@@ -52,3 +52,12 @@ def one_error_line(done, *words):
 
 def radio_counter_simapp(sim_app):
     return os.path.join(sim_app("tests/RadioCounter"), "simapp")
+
+
+def pytest_collection_modifyitems(items):
+    """Files that hold a long run (a `slow` test) go first, each file's tests
+    in their order: `make test` hands files to its workers in this order
+    (--no-loadscope-reorder), so the longest start at once and no worker
+    is left finishing one alone while the other idles."""
+    slow_files = {item.path for item in items if item.get_closest_marker("slow")}
+    items.sort(key=lambda item: item.path not in slow_files)
