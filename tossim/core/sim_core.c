@@ -187,9 +187,14 @@ double sim_time_seconds(void) { return (double)now / (double)SIM_TICKS_PER_SEC; 
 
 enum { NOT_QUEUED = 0, IN_HEAP = 1, IN_LANE = 2 };   /* IN_LANE + lane index */
 
-static int earlier(const slot_t *a, const slot_t *b)
+/* (time, seq) as one 128-bit number: time is never negative, so the order
+ * is the pair's, and the compiler compares it without a branch, which the
+ * sifts' data-dependent comparisons otherwise mispredict. */
+static inline int earlier(const slot_t *a, const slot_t *b)
 {
-  return a->time < b->time || (a->time == b->time && a->seq < b->seq);
+  unsigned __int128 ka = (unsigned __int128)(uint64_t)a->time << 64 | a->seq;
+  unsigned __int128 kb = (unsigned __int128)(uint64_t)b->time << 64 | b->seq;
+  return ka < kb;
 }
 
 static void sift_up(size_t i)
