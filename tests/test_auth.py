@@ -72,6 +72,52 @@ def test_chaskey12_matches_its_published_vectors_on_the_pc_and_on_the_atmega128(
     check_tags(bytes(b for _, b in run_firmware(str(elf), 7372800).uart).hex())
 
 
+# The simulator's build remembers its last tags (a frame's receivers ask
+# for the tag its sender computed): a stream of tags under two keys, with
+# repeats near and far (past the memo's 8 entries), split or whole heads,
+# every tag length, must come out as the plain computation's.
+MEMO_DRIVER = r"""
+#include <stdio.h>
+#include "chaskey.h"
+int main(void) {
+  uint8_t k[2][16], m[64][60], tag[16];
+  auth_chaskey_key_t key[2];
+  uint32_t x = 12345;
+  for (int i = 0; i < 16; i++) { k[0][i] = (uint8_t)i; k[1][i] = (uint8_t)(i == 15); }
+  auth_chaskey_init(&key[0], k[0]);
+  auth_chaskey_init(&key[1], k[1]);
+  for (int i = 0; i < 64; i++)
+    for (int j = 0; j < 60; j++) { x = x * 1103515245u + 12345u; m[i][j] = (uint8_t)(x >> 16); }
+  for (int n = 0; n < 4000; n++) {
+    x = x * 1103515245u + 12345u;
+    int msg = (int)((x >> 8) % ((x >> 20) % 2 ? 4u : 40u)), which = (int)((x >> 4) & 1);
+    int rest = (msg + (int)((x >> 24) & 1)) % 64;   /* one head, two rests */
+    int restlen = msg % 3 == 0 ? 0 : 20 + msg % 25 - (int)((x >> 28) & 1) * 3;   /* or shorter */
+    int taglen = 1 + (int)((x >> 12) % 16);
+    auth_chaskey_tag(&key[which], m[msg], m[rest] + 16, (uint8_t)restlen, tag, (uint8_t)taglen);
+    for (int i = 0; i < taglen; i++) printf("%02x", tag[i]);
+    printf("\n");
+  }
+  return 0;
+}
+"""
+
+
+def test_the_simulators_remembered_tags_are_the_computed_ones(tmp_path):
+    src = tmp_path / "memo.c"
+    src.write_text(MEMO_DRIVER)
+    outputs = []
+    for flags in ([], ["-DTOSSIM"]):
+        exe = tmp_path / ("memo%d" % len(outputs))
+        done = run(["gcc", "-std=c99", "-O2", "-Wall", "-Werror", "-I", AUTH_LIB] + flags +
+                   [str(src), os.path.join(AUTH_LIB, "chaskey.c"), "-o", str(exe)])
+        assert done.returncode == 0, done.stderr
+        outputs.append(run([str(exe)]).stdout.split())
+    plain, remembered = outputs
+    assert len(plain) == 4000 and len(set(plain)) > 100
+    assert remembered == plain
+
+
 def lightgrid(learner, auth, iterations=3000):
     d = experiment.build(learner, "2", auth=auth)
     return simrun.batch(d, setting=experiment.setting_file("2"), iterations=iterations, seed=1, channel="ideal",

@@ -98,8 +98,8 @@ static void finish(const auth_chaskey_key_t *key, uint32_t v[4], const uint8_t *
     tag[i] = (uint8_t)(v[i / 4] >> (8 * (i % 4)));
 }
 
-void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
-                      uint8_t restlen, uint8_t *tag, uint8_t taglen)
+static void tag_of(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
+                   uint8_t restlen, uint8_t *tag, uint8_t taglen)
 {
   uint32_t v[4];
   memcpy(v, key->k, sizeof v);
@@ -111,6 +111,51 @@ void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], con
   permute(v);
   finish(key, v, rest, restlen, tag, taglen);
 }
+
+#ifdef TOSSIM
+/* In the simulator one process runs every mote, and each receiver of a
+ * frame computes again, from the same key and bytes, the tag its sender
+ * computed: a fifth of a light-grid run's time went to these repeats. The
+ * last few tags are remembered, shared by the motes (a plain C static, not
+ * a module variable). A tag is a function of its inputs, and the CPU time a
+ * mote is charged comes from the chip's handler tables, not from this
+ * work, so nothing a run reports changes. */
+enum { TAG_MEMO_ENTRIES = 8 };
+
+static struct {
+  uint32_t k[4];
+  uint8_t head[16], rest[255], restlen, tag[16], used;
+} tag_memo[TAG_MEMO_ENTRIES];
+static uint8_t tag_memo_next;
+
+void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
+                      uint8_t restlen, uint8_t *tag, uint8_t taglen)
+{
+  uint8_t i, n = taglen < 16 ? taglen : 16;
+  for (i = 0; i < TAG_MEMO_ENTRIES; i++) {
+    if (tag_memo[i].used && tag_memo[i].restlen == restlen && memcmp(tag_memo[i].head, head, 16) == 0 &&
+        memcmp(tag_memo[i].rest, rest, restlen) == 0 && memcmp(tag_memo[i].k, key->k, sizeof key->k) == 0) {
+      memcpy(tag, tag_memo[i].tag, n);
+      return;
+    }
+  }
+  i = tag_memo_next;
+  tag_memo_next = (uint8_t)((i + 1) % TAG_MEMO_ENTRIES);
+  memcpy(tag_memo[i].k, key->k, sizeof key->k);
+  memcpy(tag_memo[i].head, head, 16);
+  memcpy(tag_memo[i].rest, rest, restlen);
+  tag_memo[i].restlen = restlen;
+  tag_of(key, head, rest, restlen, tag_memo[i].tag, 16);
+  tag_memo[i].used = 1;
+  memcpy(tag, tag_memo[i].tag, n);
+}
+#else
+void auth_chaskey_tag(const auth_chaskey_key_t *key, const uint8_t head[16], const uint8_t *rest,
+                      uint8_t restlen, uint8_t *tag, uint8_t taglen)
+{
+  tag_of(key, head, rest, restlen, tag, taglen);
+}
+#endif
 
 void auth_chaskey(const auth_chaskey_key_t *key, const uint8_t *m, uint16_t len, uint8_t *tag, uint8_t taglen)
 {
