@@ -190,11 +190,14 @@ enum { NOT_QUEUED = 0, IN_HEAP = 1, IN_LANE = 2 };   /* IN_LANE + lane index */
 /* (time, seq) as one 128-bit number: time is never negative, so the order
  * is the pair's, and the compiler compares it without a branch, which the
  * sifts' data-dependent comparisons otherwise mispredict. */
+static inline unsigned __int128 order_key(sim_time_t time, uint64_t seq)
+{
+  return (unsigned __int128)(uint64_t)time << 64 | seq;
+}
+
 static inline int earlier(const slot_t *a, const slot_t *b)
 {
-  unsigned __int128 ka = (unsigned __int128)(uint64_t)a->time << 64 | a->seq;
-  unsigned __int128 kb = (unsigned __int128)(uint64_t)b->time << 64 | b->seq;
-  return ka < kb;
+  return order_key(a->time, a->seq) < order_key(b->time, b->seq);
 }
 
 static void sift_up(size_t i)
@@ -370,7 +373,7 @@ static sim_event_t *take_next(sim_time_t until)
     best = heap[0].e;
   for (size_t i = 0; i < N_LANES; i++) {
     sim_event_t *e = lanes[i].head;
-    if (e && (!best || e->time < best->time || (e->time == best->time && e->seq < best->seq))) {
+    if (e && (!best || order_key(e->time, e->seq) < order_key(best->time, best->seq))) {
       best = e;
       from = &lanes[i];
     }
