@@ -12,6 +12,11 @@ for sub in ("tools", os.path.join("tossim", "python")):
 
 from drl import simrun  # noqa: E402  (needs the path above)
 
+# The suite's simulator builds skip link-time optimisation: a hundred builds
+# of short runs would spend more on it than it saves, and it changes no
+# output (test_sim_reference checks that against the default).
+os.environ.setdefault("SIM_LTO", "")
+
 _built = {}
 
 

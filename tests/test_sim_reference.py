@@ -9,6 +9,7 @@ change that means to alter results:
 
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -125,6 +126,42 @@ def test_results_match_the_reference():
             assert only_recorded(got[part][key], want[part][key]) == want[part][key], \
                 "%s: %s differs from the reference" % (part, key)
     assert got.keys() == want.keys()
+
+
+def default_lto_flags():
+    """SIM_LTO's default in sim.rules (the suite's own builds set it empty)."""
+    with open(os.path.join(paths.ROOT, "support", "make", "sim.rules")) as f:
+        found = re.search(r"^SIM_LTO \?= (.+)$", f.read(), re.M)
+    assert found, "sim.rules sets no default SIM_LTO"
+    return found.group(1).strip()
+
+
+def test_link_time_optimisation_changes_no_output(tmp_path):
+    """What `lightgrid run` and the sweeps run (SIM_LTO's default) against
+    the suite's builds: the same figures and serial bytes, on a run that goes
+    through the radio model, losses, a reboot and the stochastic room."""
+    lto = default_lto_flags()
+    assert "-flto" in lto
+    setting = tmp_path / "lto-check.conf"       # a build directory of this test's own
+    with open(experiment.setting_file("2")) as f:
+        setting.write_text(f.read())
+    args = ["--setting", str(setting), "--environment", "partial", "--seed", "4", "--iterations", "1500",
+            "--channel", "radio", "--loss", "0.05", "--reboot", "2:700", "--per-mote", "--window", "100"]
+    for alg in ("il", "cql"):
+        outputs, binaries = [], []
+        for flags in ("", lto):
+            sim_dir = simrun.build("LightGrid", {"DRL": alg, "SETTING": str(setting), "SIM_LTO": flags})
+            with open(os.path.join(sim_dir, "flags")) as f:
+                assert ("-flto" in f.read()) == bool(flags)
+            with open(os.path.join(sim_dir, "simapp"), "rb") as f:
+                binaries.append(f.read())
+            serial = tmp_path / ("serial-%s-%d" % (alg, len(outputs)))
+            serial.mkdir()
+            lines = simapp_lines(sim_dir, args + ["--serial-dir", str(serial)])
+            outputs.append((lines, {p.name: p.read_bytes() for p in sorted(serial.iterdir())}))
+        assert binaries[0] != binaries[1], "%s: the LTO build is the plain build" % alg
+        assert outputs[1][1], "%s: no serial capture" % alg
+        assert outputs[0] == outputs[1], "%s: the LTO build's run differs from the plain build's" % alg
 
 
 if __name__ == "__main__":
