@@ -231,9 +231,10 @@ def cmd_sweep(args):
     all_runs = [p for g in groups for p in g]
     # Every configuration built before the cluster starts: a value a learner
     # rejects fails its build, and no run has started.
+    prepared = {}
     for key in dict.fromkeys(experiment.config_of(p) for p in all_runs):
         try:
-            experiment.prepare(*key)
+            prepared[key] = experiment.prepare(*key)
         except (simrun.RunError, experiment.ExperimentError) as e:
             lines = str(e).strip().splitlines()
             errors = [l for l in lines if "error" in l.lower() and not l.startswith("make ")]
@@ -253,7 +254,8 @@ def cmd_sweep(args):
                                    len(client.scheduler_info()["workers"]),
                                    "" if len(client.scheduler_info()["workers"]) == 1 else "s"), file=sys.stderr)
         results = sweep.run_sweep(all_runs, args.out, client, force=args.force,
-                                  progress=sys.stderr.isatty() and not quiet, stats=stats, ship=args.ship)
+                                  progress=sys.stderr.isatty() and not quiet, stats=stats, ship=args.ship,
+                                  prepared=prepared)
     except runner.Interrupted as e:
         print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "
               "the same command resumes from there" % (e.done, e.total, args.out), file=sys.stderr)

@@ -53,13 +53,15 @@ def clock(seconds):
     return "%d:%02d:%02d" % (s // 3600, s // 60 % 60, s % 60) if s >= 3600 else "%d:%02d" % (s // 60, s % 60)
 
 
-def plan(runs, out_dir, force=False):
-    """Each configuration prepared once (experiment.prepare: built, hashed),
-    and the runs sorted by what their result files hold: (results by name of
-    the current ones, [(name, path, params, build) to run], counts) with
-    counts {"reused", "rerun", "new"}: rerun counts the stale results (another
-    build's or parameters') and, with force, the current ones too."""
-    builds = {}
+def plan(runs, out_dir, force=False, prepared=None):
+    """Each configuration prepared once (experiment.prepare: built, hashed;
+    or taken from `prepared`, {experiment.config_of key: build}, when the
+    caller has just prepared it), and the runs sorted by what their result
+    files hold: (results by name of the current ones, [(name, path, params,
+    build) to run], counts) with counts {"reused", "rerun", "new"}: rerun
+    counts the stale results (another build's or parameters') and, with
+    force, the current ones too."""
+    builds = dict(prepared or {})
     for p in runs:
         key = experiment.config_of(p)
         if key not in builds:

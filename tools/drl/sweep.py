@@ -233,15 +233,17 @@ def work(p, build):
 
 # --- a sweep ----------------------------------------------------------------------------
 
-def run_sweep(runs, out_dir, client, force=False, progress=False, stats=None, ship="auto", out=sys.stderr):
+def run_sweep(runs, out_dir, client, force=False, progress=False, stats=None, ship="auto", out=sys.stderr,
+              prepared=None):
     """Every run of `runs` (experiment.params dicts) on the client's
     cluster, its result file written into out_dir as it comes back; results
     by run name. Builds are made and hashed here, once per configuration
-    (runner.plan), and current result files are read back, not rerun. ship:
+    (runner.plan; `prepared` holds those the caller has made already), and
+    current result files are read back, not rerun. ship:
     "auto" (paths if the workers share this machine's files, bytes if not),
     "paths" or "bytes". With stats, a dict: reused, rerun, new, shipped."""
     from dask.distributed import as_completed
-    results, todo, counts = runner.plan(runs, out_dir, force)
+    results, todo, counts = runner.plan(runs, out_dir, force, prepared)
     if stats is not None:
         stats.update(counts)
     if not todo:
