@@ -15,8 +15,11 @@ LIB = os.path.join(ROOT, "lib", "drl")
 
 @pytest.fixture
 def lib_copy(tmp_path, monkeypatch):
-    """A copy of lib/drl's learner declarations that a test may edit."""
+    """A copy of lib/drl's learner declarations (and the headers beside
+    them that declarations include) that a test may edit."""
     for name in os.listdir(LIB):
+        if name.endswith(".h"):
+            shutil.copy(os.path.join(LIB, name), tmp_path / name)
         if os.path.isfile(os.path.join(LIB, name, "LearnerC.nc")):
             os.makedirs(tmp_path / name)
             for f in ("LearnerC.nc", "LearnerConfig.h"):
@@ -31,6 +34,14 @@ def edit(path, old, new):
     text = open(path).read()
     assert old in text
     open(path, "w").write(text.replace(old, new))
+
+
+def test_message_kinds_are_numbered_from_the_declarations_and_their_headers():
+    assert learners.get("dvf").kinds == {0: "value"}
+    assert learners.get("cql").kinds == {0: "ve_up", 1: "ve_down", 2: "delta"}
+    assert learners.get("fmq").kinds == {0: "reward"}         # from FMQConfig.h and the RewardChoice.h it includes
+    for l in learners.all_learners():
+        assert set(l.messages) <= set(l.kinds.values()), l.name
 
 
 def test_every_directory_with_a_learner_is_listed_in_its_declared_order():
@@ -62,6 +73,7 @@ def test_a_new_directory_is_a_new_learner_in_lists_and_report_order(lib_copy):
                                                                                      "Component.variable"]),
     ('#define DRL_MESSAGES "value:linked"', '#define DRL_MESSAGES "value:neighbours"', ["'value:neighbours'"]),
     ("#define DRL_ORDER 4\n", "#define DRL_ORDER 1\n", ["dvf", "il", "share a DRL_ORDER"]),
+    ("#define DRL_KIND_VALUE 0\n", "", ["lib/drl/dvf/LearnerConfig.h", "kind value has no DRL_KIND_VALUE"]),
 ])
 def test_a_bad_declaration_is_an_error_that_names_it(lib_copy, old, new, words):
     edit(lib_copy / "dvf" / "LearnerConfig.h", old, new)

@@ -47,15 +47,8 @@ def documented(learner, setting, sim_dir):
 
 
 def kind_names(learner):
-    """Kind number -> name, from the learner's LearnerConfig.h and the lib/drl
-    headers it includes (DRL_KIND_<NAME> k)."""
-    drl = os.path.join(ROOT, "lib", "drl")
-    text = open(os.path.join(drl, learner, "LearnerConfig.h")).read()
-    for _ in range(2):
-        for header in re.findall(r'#include "(\w+\.h)"', text):
-            if os.path.isfile(os.path.join(drl, header)):
-                text += open(os.path.join(drl, header)).read()
-    return {int(k): name.lower() for name, k in re.findall(r"#define DRL_KIND_(\w+) (\d+)", text)}
+    """Kind number -> name (the learner's DRL_KIND_<NAME> defines)."""
+    return learners.get(learner).kinds
 
 
 # Setting 2's graph has two lone motes and a path; Setting 4's is a wheel,

@@ -100,6 +100,13 @@ def test_a_report_of_real_runs(real_runs, tmp_path):
     for r in read_csv(tmp_path / "r" / "application.csv"):
         for m in ("lit_once_percent", "dark_percent", "mean_global_reward"):
             assert float(r[m + "_ci_low"]) <= float(r[m]) <= float(r[m + "_ci_high"])
+    dvf = table[table.algorithm == "dvf"]
+    assert (dvf.messages_value_bytes_sent == dvf.messages_bytes_sent).all()      # its one kind, by name
+    assert (dvf.messages_value_sent == dvf.messages_sent).all() and (dvf.radio_tx_bytes > dvf.messages_bytes_sent).all()
+    assert float(messages["dvf"]["payload_bytes_sent_per_iteration"]) == pytest.approx(
+        (dvf.messages_value_bytes_sent / dvf.iterations_run).mean())
+    assert float(messages["dvf"]["radio_bytes_sent_per_iteration"]) == pytest.approx(
+        (dvf.radio_tx_bytes / dvf.iterations_run).mean())
     memory = {r["algorithm"]: r for r in read_csv(tmp_path / "r" / "memory.csv")}
     assert memory["il"]["table_ram_bytes"] == "27"
 

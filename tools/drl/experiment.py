@@ -681,9 +681,13 @@ TABLE = "runs.parquet"
 
 
 def table_row(result, name):
-    """A result file's flat row: every scalar field, and each scalar of a
-    nested dict as PARENT_FIELD (energy_joules_cpu, cells_dark,
-    messages_per_iteration); lists left out."""
+    """A result file's flat row: every scalar field, each scalar of a nested
+    dict as PARENT_FIELD (energy_joules_cpu, cells_dark,
+    messages_per_iteration), each message kind's counts as
+    messages_KIND_FIELD (messages_reward_bytes_sent; the learner's kind
+    names, evaluation_messages_... for the evaluation phases'), and the
+    motes' radio figures and room traffic summed over the motes
+    (radio_tx_bytes, room_messages_beacon_received); other lists left out."""
     row = {"file": name}
     for k, v in result.items():
         if isinstance(v, dict):
@@ -692,6 +696,26 @@ def table_row(result, name):
                     row["%s_%s" % (k, k2)] = v2
         elif not isinstance(v, list):
             row[k] = v
+    try:
+        kinds = learners.get(result.get("algorithm")).kinds
+    except learners.LearnerError:
+        kinds = {}
+    for part in ("messages", "evaluation_messages"):
+        for entry in (result.get(part) or {}).get("by_kind", ()):
+            kind = kinds.get(entry["kind"], "kind%d" % entry["kind"])
+            for field, value in entry.items():
+                if field != "kind":
+                    row["%s_%s_%s" % (part, kind, field)] = value
+    motes = result.get("motes") or ()
+    for part, column in (("radio", "radio"), ("room_traffic", "room_messages"),
+                         ("evaluation_room_traffic", "evaluation_room_messages")):
+        sums = {}
+        for m in motes:
+            for k, v in (m.get(part) or {}).items():
+                for field, value in (v.items() if isinstance(v, dict) else [(None, v)]):
+                    key = "%s_%s" % (column, k if field is None else "%s_%s" % (k, field))
+                    sums[key] = sums.get(key, 0) + value
+        row.update(sums)
     return row
 
 

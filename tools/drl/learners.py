@@ -9,7 +9,9 @@ says what the tools need to know of it (lib/drl/README.md):
     DRL_OTHER_TABLES   its other learnt tables (counters, policies)
     DRL_MESSAGES       its messages per iteration, "kind:count ...", a count being
                        one of COUNTS (what it means is the test's oracle,
-                       tests/test_learners.py)
+                       tests/test_learners.py); each kind is numbered by a
+                       DRL_KIND_<KIND> define, there or in a lib/drl header
+                       it includes (the number its serial reports give)
     DRL_MICA2          1 if it runs on a Mica2, 0 if not
     DRL_STUDIES        the sensitivity studies it takes part in, "study:PARAMETER ...",
                        a study being one of STUDIES, PARAMETER the -D name its build
@@ -25,7 +27,7 @@ from . import paths
 
 LIB = os.path.join(paths.ROOT, "lib", "drl")
 
-Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2 studies")
+Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2 studies kinds")
 # Messages per iteration of one kind: one per mote, per mote with a neighbour,
 # per mote but one, one in all; per mote that sends a VE table up, per mote in
 # another's VE scope.
@@ -64,6 +66,32 @@ def _messages(path, text):
     return found
 
 
+_KIND = re.compile(r"^#define\s+DRL_KIND_(\w+)\s+(\d+)\s*$", re.M)
+_INCLUDE = re.compile(r'^#include\s+"(\w+\.h)"', re.M)
+
+
+def _kinds(path, text, messages):
+    """{kind number: name} from the DRL_KIND_ defines of the config and of
+    the lib/drl headers it includes (and they include)."""
+    seen, todo = set(), [text]
+    found = {}
+    while todo:
+        t = todo.pop()
+        for name, number in _KIND.findall(t):
+            found[int(number)] = name.lower()
+        for header in _INCLUDE.findall(t):
+            included = os.path.join(LIB, header)
+            if header not in seen and os.path.isfile(included):
+                seen.add(header)
+                with open(included) as f:
+                    todo.append(f.read())
+    unnumbered = [k for k in messages if k not in found.values()]
+    if unnumbered:
+        raise LearnerError("%s: DRL_MESSAGES kind %s has no DRL_KIND_%s number" % (path, unnumbered[0],
+                                                                                    unnumbered[0].upper()))
+    return found
+
+
 def _studies(path, text):
     found = {}
     for word in text.split():
@@ -93,10 +121,11 @@ def _read(directory):
                            % (path, found["DRL_NAME"], directory))
     if not found["DRL_VALUE_TABLES"].split():
         raise LearnerError("%s: DRL_VALUE_TABLES names no table" % path)
+    messages = _messages(path, found["DRL_MESSAGES"])
     return Learner(directory, int(found["DRL_ORDER"]), found["DRL_TITLE"],
                    _tables(path, found["DRL_VALUE_TABLES"]), _tables(path, found["DRL_OTHER_TABLES"]),
-                   _messages(path, found["DRL_MESSAGES"]), found["DRL_MICA2"] == "1",
-                   _studies(path, found["DRL_STUDIES"]))
+                   messages, found["DRL_MICA2"] == "1", _studies(path, found["DRL_STUDIES"]),
+                   _kinds(path, text, messages))
 
 
 @functools.lru_cache(maxsize=None)

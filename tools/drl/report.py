@@ -373,10 +373,20 @@ def _column(frame, name):
 
 def _bytes_per_iteration(out_dir, runs):
     """{result file: (payload bytes sent, received, radio bytes sent) per
-    iteration}: the table holds no bytes (they are per message kind and per
-    mote in the result files), so they are read from the result files."""
+    iteration}, from the table's columns; a table written before it held
+    the radio's bytes (radio_tx_bytes) has them read from its result files."""
     out = {}
-    for name in runs["file"] if "file" in runs.columns else ():
+    if "file" not in runs.columns:
+        return out
+    if "radio_tx_bytes" in runs.columns:
+        n = runs["iterations_run"].where(runs["iterations_run"].notna(), runs["iterations"]) \
+            if "iterations_run" in runs.columns else runs["iterations"]
+        for f, sent, received, radio, its in zip(runs["file"], runs["messages_bytes_sent"],
+                                                 runs["messages_bytes_received"], runs["radio_tx_bytes"], n):
+            if its and not any(v is None or v != v for v in (sent, received, radio)):
+                out[f] = (sent / its, received / its, radio / its)
+        return out
+    for name in runs["file"]:
         try:
             with open(os.path.join(out_dir, name)) as f:
                 r = json.load(f)
@@ -834,8 +844,8 @@ def write_report(out_dir, to_dir, with_memory=True):
     # Messages and bytes.
     md.append("## Messages and bytes per iteration\n\nMeans over runs. Messages: packets the motes sent. "
               "Payload bytes: the learner's messages as the motes counted them (sent, received); radio bytes: "
-              "whole frames on the air. Bytes come from the result files (the table holds none); n bytes says "
-              "how many runs had one.\n\n")
+              "whole frames on the air. The table has each message kind's counts and bytes as columns "
+              "(messages_KIND_bytes_sent, ...); n bytes says how many runs had bytes.\n\n")
     header = ["learner", "runs (n)", "messages / iteration", "payload B sent / iteration",
               "payload B received / iteration", "radio B sent / iteration", "n bytes"]
     csv_rows = []
