@@ -11,7 +11,7 @@ import pandas
 import pytest
 from conftest import ROOT, one_error_line, run
 
-from drl import learners, report
+from drl import chip, experiment, learners, report
 
 LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
 
@@ -109,6 +109,11 @@ def test_a_report_of_real_runs(real_runs, tmp_path):
         (dvf.radio_tx_bytes / dvf.iterations_run).mean())
     memory = {r["algorithm"]: r for r in read_csv(tmp_path / "r" / "memory.csv")}
     assert memory["il"]["table_ram_bytes"] == "27"
+    for a in ("il", "dvf"):
+        rom, ram = chip.image_sizes(os.path.join(experiment.APP_DIR, "build", "%s-setting2-node" % a, "mica2",
+                                                 "main.exe"))
+        assert (memory[a]["mica2_rom_bytes"], memory[a]["mica2_ram_bytes"]) == (str(rom), str(ram))
+        assert 10000 < rom < 128 * 1024 and int(memory[a]["learner_ram_bytes"]) < ram < 4096
 
     # The same table, the same files, byte for byte (no dates in the PNGs).
     full_report(real_runs, tmp_path / "again")

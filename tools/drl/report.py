@@ -13,7 +13,7 @@ import os
 import re
 import subprocess
 
-from . import experiment, learners, memory, simrun
+from . import chip, experiment, learners, memory, simrun, testbed
 
 
 SUMMARY_KEYS = ("algorithm", "setting", "environment", "runs", "iterations", "converged_fraction")
@@ -37,6 +37,18 @@ def load_summaries(out_dir):
         raise experiment.ExperimentError("no summary files (summary-*.json) in %s: run `lightgrid run` first"
                                          % out_dir)
     return summaries
+
+
+def mica2_sizes(algorithm, setting):
+    """(ROM, RAM) bytes of the learner's Mica2 mote image for the setting
+    (make mica2, avr-size), NaNs when it does not run on a Mica2 (the
+    centralized learner, a matrix game)."""
+    path = experiment.setting_file(setting)
+    if not learners.get(algorithm).mica2 or path.endswith(".game"):
+        return (math.nan, math.nan)
+    image = testbed.make_mica2(experiment.APP_DIR, ["DRL=%s" % algorithm,
+                                                     "SETTING=%s" % experiment.make_setting(path)])
+    return chip.image_sizes(image)
 
 
 def _key(s):
@@ -903,7 +915,9 @@ def write_report(out_dir, to_dir, with_memory=True):
     # Memory.
     md.append("## Memory\n\nRAM per mote the learner takes, read from the symbol table of its simulator build "
               "(one build per learner and setting, n = 1: a measurement, not a sample): its declared tables and "
-              "every variable of lib/drl's modules.\n\n")
+              "every variable of lib/drl's modules. Beside it, the whole Mica2 mote image's flash (ROM: .text + "
+              ".data) and static RAM (.data + .bss), from `avr-size` of its `make mica2` build; - for a learner "
+              "that does not run on a Mica2.\n\n")
     builds = sorted({(c["algorithm"], str(c["setting"])) for c in cases},
                     key=lambda k: (_setting_key(k[1]), learners.rank(k[0])))
     rows = []
@@ -911,14 +925,17 @@ def write_report(out_dir, to_dir, with_memory=True):
         for a, s in builds:
             try:
                 ram = memory.learner_ram(experiment.build(a, s))
-                rows.append([a, s, ram["tables"], ram["total"]])
+                rom, image_ram = mica2_sizes(a, s)
+                rows.append([a, s, ram["tables"], ram["total"], rom, image_ram])
             except (experiment.ExperimentError, learners.LearnerError, simrun.RunError, OSError,
-                    subprocess.CalledProcessError) as e:
-                rows.append([a, s, math.nan, math.nan])
+                    subprocess.CalledProcessError, testbed.TestbedError, chip.ChipError) as e:
+                rows.append([a, s, math.nan, math.nan, math.nan, math.nan])
                 md.append("- %s, setting %s: no figure (%s)\n" % (a, s, _first_line(e)))
-        _md_table_to(md, ["learner", "setting", "table RAM B", "learner RAM B"],
-                     [[title_of(a), s, _fmt(t, "%d"), _fmt(r, "%d")] for a, s, t, r in rows])
-        _write_csv(path("memory.csv"), ["algorithm", "setting", "table_ram_bytes", "learner_ram_bytes"], rows)
+        _md_table_to(md, ["learner", "setting", "table RAM B", "learner RAM B", "Mica2 ROM B", "Mica2 RAM B"],
+                     [[title_of(a), s, _fmt(t, "%d"), _fmt(r, "%d"), _fmt(rom, "%d"), _fmt(iram, "%d")]
+                      for a, s, t, r, rom, iram in rows])
+        _write_csv(path("memory.csv"), ["algorithm", "setting", "table_ram_bytes", "learner_ram_bytes",
+                                        "mica2_rom_bytes", "mica2_ram_bytes"], rows)
     else:
         md.append("Not measured (--no-memory).\n\n")
 

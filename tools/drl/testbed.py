@@ -110,7 +110,9 @@ def variables(learner, setting, iterations, seed=1, environment="deterministic",
     return v
 
 
-def _make_mica2(app_dir, words):
+def make_mica2(app_dir, words):
+    """`make mica2` in app_dir with make variables `words` (["DRL=il", ...]):
+    the image's main.exe."""
     with paths.build_lock():
         done = subprocess.run(["make", "-s", "mica2"] + words, cwd=app_dir, capture_output=True, text=True)
     if done.returncode != 0:
@@ -126,7 +128,7 @@ def build_mica2(learner, setting, iterations, **kw):
     v = variables(learner, setting, iterations, **kw)
     room_words = ["%s=%s" % kv for kv in sorted(v.items())]
     mote_words = ["%s=%s" % kv for kv in sorted(v.items()) if kv[0] in ("DRL", "SETTING", "DEFINES", "AUTH", "KEY", "CHECKPOINT")]
-    return (_make_mica2(ROOM_APP, room_words), _make_mica2(experiment.APP_DIR, mote_words))
+    return (make_mica2(ROOM_APP, room_words), make_mica2(experiment.APP_DIR, mote_words))
 
 
 def build_sim(learner, setting, iterations, **kw):
