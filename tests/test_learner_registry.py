@@ -74,6 +74,8 @@ def test_a_new_directory_is_a_new_learner_in_lists_and_report_order(lib_copy):
     ('#define DRL_MESSAGES "value:linked"', '#define DRL_MESSAGES "value:neighbours"', ["'value:neighbours'"]),
     ("#define DRL_ORDER 4\n", "#define DRL_ORDER 1\n", ["dvf", "il", "share a DRL_ORDER"]),
     ("#define DRL_KIND_VALUE 0\n", "", ["lib/drl/dvf/LearnerConfig.h", "kind value has no DRL_KIND_VALUE"]),
+    ("#define DRL_KIND_VALUE 0\n", "#define DRL_KIND_VALUE 0\n#define DRL_GAMMA16 58982U\n",
+     ["lib/drl/dvf/LearnerConfig.h", "DRL_GAMMA16", "without an #ifndef guard"]),
 ])
 def test_a_bad_declaration_is_an_error_that_names_it(lib_copy, old, new, words):
     edit(lib_copy / "dvf" / "LearnerConfig.h", old, new)
@@ -81,6 +83,28 @@ def test_a_bad_declaration_is_an_error_that_names_it(lib_copy, old, new, words):
         learners.names()
     for w in words:
         assert w in str(e.value).replace(str(lib_copy), "lib/drl")
+
+
+@pytest.mark.parametrize("learner", learners.names())
+def test_a_studied_default_is_the_one_the_build_reads(learner):
+    from drl import sweep
+    read = sweep.parameters(learner)                 # from the files the build of Setting 2 read
+    l = learners.get(learner)
+    assert {s: report.define_value(read[n]) for s, n in l.studies.items()} == l.defaults
+
+
+def test_a_studied_parameter_has_its_declared_default(lib_copy):
+    # What a sensitivity study reuses as its default point (drl.results).
+    assert learners.get("il").defaults == {"gamma": 32768, "alpha": 3, "epsilon": 655}
+    assert learners.get("cql").defaults == {"gamma": 32768, "alpha": 5, "epsilon": 655}    # its own constant alpha
+    assert "alpha" not in learners.get("optdrl").defaults
+    edit(lib_copy / "cql" / "LearnerConfig.h", "#define DRL_CQL_ALPHA_SHIFT 5\n", "#define DRL_CQL_ALPHA_SHIFT 4\n")
+    learners.all_learners.cache_clear()
+    assert learners.get("cql").defaults["alpha"] == 4
+    edit(lib_copy / "cql" / "LearnerConfig.h", "#ifndef DRL_CQL_ALPHA_SHIFT\n#define DRL_CQL_ALPHA_SHIFT 4\n#endif\n", "")
+    learners.all_learners.cache_clear()
+    with pytest.raises(learners.LearnerError, match="DRL_CQL_ALPHA_SHIFT, but neither it nor lib/drl/Drl.h"):
+        learners.names()
 
 
 @pytest.mark.parametrize("learner", learners.names())

@@ -185,6 +185,16 @@ def test_rho_sensitivity_and_the_online_criterion_from_a_table(tmp_path):
     assert {r["value"] for r in sens if r["parameter"] == "DRL_ALPHA_SHIFT"} == {"3", "6"}
     assert "58982U (0.9)" in md and "6 (1/64)" in md
     assert "no runs that differ only in DRL_EPSILON_FLOOR16" in md
+    # Runs with no -D are each learner's default point, in every study it takes.
+    runs = pandas.read_parquet(tmp_path / "runs" / "runs.parquet")
+    plain = runs[runs["defines"] == "-DDRL_ALPHA_SHIFT=6"].assign(defines="")
+    (tmp_path / "more").mkdir()
+    pandas.concat([runs[runs["defines"] == "-DDRL_GAMMA16=58982U"], plain]).to_parquet(
+        tmp_path / "more" / "runs.parquet")
+    more = full_report(tmp_path / "more", tmp_path / "m", "--no-memory")
+    values = {(r["parameter"], r["value"]) for r in read_csv(tmp_path / "m" / "sensitivity.csv")}
+    assert values == {("DRL_GAMMA16", "default 32768"), ("DRL_GAMMA16", "58982U")}
+    assert "no runs that differ only in DRL_ALPHA_SHIFT" in more      # the default alone is no study
     pngs = [n for n in os.listdir(tmp_path / "r") if n.endswith(".png")]
     assert sum(n.startswith("rho-") for n in pngs) == 4           # one per -D value
     assert all("eval250x5" in n for n in pngs) and "evaluated every 250 iterations (5 steps)" in md

@@ -39,6 +39,11 @@ def test_the_plan_is_the_protocol():
     assert params["DRL_CQL_ALPHA_SHIFT"] == ["cql"]
     assert not {"cql", "optdrl"} & set(params["DRL_ALPHA_SHIFT"]) and "fmqb" not in params["DRL_EPSILON_FLOOR16"]
     assert sorted(params["DRL_GAMMA16"]) == sorted(learners.names())
+    # A learner's default value is its default build, which the main sweep runs: not run again,
+    # but CQL's constant alpha (default 1/32) is neither of the study's values.
+    values = {a[a.index("--param") + 1].split("=")[0]: a[a.index("--param") + 1].split("=")[1] for a in sens}
+    assert values == {"DRL_GAMMA16": "58982", "DRL_ALPHA_SHIFT": "6", "DRL_CQL_ALPHA_SHIFT": "3,6",
+                      "DRL_EPSILON_FLOOR16": "0"}
     assert all(a[a.index("--runs") + 1] == ("2000" if n == "main" else "200") and a[a.index("-n") + 1] == "60000"
                for n, a in plan)
 
@@ -73,7 +78,8 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     fake_runs(template, dirs["rho"], [("il", "2", "full", r, None, 1000 if r < 0.3 else None, 3000.0, 5)
                                       for r in results.RHOS])
     fake_runs(template, dirs["sensitivity"], [
-        ("dvf", "2", "deterministic", 0.2, {"DRL_GAMMA16": v}, 500, 3000.0, 10) for v in ("32768U", "58982U")])
+        ("dvf", "2", "deterministic", 0.2, {"DRL_GAMMA16": "58982"}, None, 3000.0, 10),
+        ("il", "2", "deterministic", 0.2, {"DRL_ALPHA_SHIFT": "6"}, 1000, 3000.0, 10)])
     doc = tmp_path / "results.md"
     written = results.write(dirs, str(doc), str(tmp_path / "fig"), side_runs=5, with_memory=False)
     text = doc.read_text()
@@ -87,8 +93,23 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert "- Setting 2: IL, DVF, OptDRL in every run; FMQ never." in text
     row = [l for l in text.splitlines() if l.startswith("| IL | ") and "(n=5)" in l][0]
     assert row.count("100.0 %") == 3 and row.count("0.0 % [0.0, 43.4] (n=5)") == 2     # rho 0, 0.1, 0.2; 0.3, 0.4
-    assert "| discount factor gamma | DVF | 0.5: 100.0 % [72.2, 100.0], median 500 (n=10) |" in text
+    # The default value's point is the main sweep's first side_runs seeds of the same build.
+    assert "| discount factor gamma | DVF | 0.5: 100.0 % [56.6, 100.0], median 500 (n=5) | " \
+        "0.9: 0.0 % [0.0, 27.8], median not reached (n=10) |" in text
+    assert "| learning rate alpha (floor) | IL | 1/8: 100.0 % [56.6, 100.0], median 5,000 (n=5) | " \
+        "1/64: 100.0 % [72.2, 100.0], median 1,000 (n=10) |" in text
+    assert "learning rate alpha (floor) | DVF" not in text          # no run of DVF at another alpha
+    sens = (tmp_path / "fig" / "sensitivity" / "report.md").read_text()
+    assert "the main sweep's first 5 seeds of Setting 2 (the learners' default builds)" in sens
+    assert "| DVF | default 32768 (0.5) | 5 |" in sens and "| DVF | 58982 (0.9) | 10 |" in sens
     assert os.path.isfile(tmp_path / "fig" / "main" / "report.md")
+    # An older protocol's run of the default value under its -D would count twice: refused, nothing written.
+    fake_runs(template, dirs["sensitivity"], [("il", "2", "deterministic", 0.2, {"DRL_GAMMA16": "32768U"}, 500,
+                                               3000.0, 1)])
+    os.remove(doc)
+    with pytest.raises(results.ResultsError, match="holds 1 run built at a learner's default value"):
+        results.write(dirs, str(doc), str(tmp_path / "fig2"), side_runs=5, with_memory=False)
+    assert not doc.exists() and not (tmp_path / "fig2").exists()
 
 
 def test_a_results_directory_that_is_a_file_is_refused_before_anything_runs(tmp_path):

@@ -15,7 +15,9 @@ says what the tools need to know of it (lib/drl/README.md):
     DRL_MICA2          1 if it runs on a Mica2, 0 if not
     DRL_STUDIES        the sensitivity studies it takes part in, "study:PARAMETER ...",
                        a study being one of STUDIES, PARAMETER the -D name its build
-                       uses for it (a learner whose build ignores one leaves it out)
+                       uses for it (a learner whose build ignores one leaves it out);
+                       the parameter's default is the `#ifndef` guarded #define of it
+                       in LearnerConfig.h, else in lib/drl/Drl.h
 Every list of learners the tools and tests use comes from here."""
 
 import collections
@@ -27,7 +29,8 @@ from . import paths
 
 LIB = os.path.join(paths.ROOT, "lib", "drl")
 
-Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2 studies kinds")
+Learner = collections.namedtuple("Learner", "name order title value_tables other_tables messages mica2 studies kinds "
+                                                 "defaults")
 # Messages per iteration of one kind: one per mote, per mote with a neighbour,
 # per mote but one, one in all; per mote that sends a VE table up, per mote in
 # another's VE scope.
@@ -103,6 +106,40 @@ def _studies(path, text):
     return found
 
 
+# A -D parameter's default: `#ifndef NAME` then `#define NAME value` (a header
+# guard, defined to nothing, is not one).
+GUARDED_DEFINE = re.compile(r"^[ \t]*#[ \t]*ifndef[ \t]+([A-Z][A-Z0-9_]*)[ \t]*\n"
+                            r"[ \t]*#[ \t]*define[ \t]+\1[ \t]+([^/\s].*?)[ \t]*$", re.M)
+
+
+def _guarded_default(name, text):
+    """The value of `#ifndef NAME / #define NAME value` in text, or None."""
+    return dict(GUARDED_DEFINE.findall(text)).get(name)
+
+
+def _defaults(path, text, studies):
+    """{study: the default value of its parameter}: what a build without -D
+    compiles, so that a sensitivity study knows which of its points is the
+    learner's default build."""
+    with open(os.path.join(LIB, "Drl.h")) as f:
+        common = f.read()
+    found = {}
+    for study, name in studies.items():
+        if len(re.findall(r"^#define\s+%s\s" % name, text, re.M)) > (_guarded_default(name, text) is not None):
+            raise LearnerError("%s: DRL_STUDIES names %s, which it #defines without an #ifndef guard, so a -D "
+                               "of it cannot take effect" % (path, name))
+        value = _guarded_default(name, text)
+        if value is None:
+            value = _guarded_default(name, common)
+        if value is None:
+            raise LearnerError("%s: DRL_STUDIES names %s, but neither it nor lib/drl/Drl.h gives it an #ifndef "
+                               "guarded default" % (path, name))
+        if not re.match(r"^\d+[UL]*$", value):
+            raise LearnerError("%s: the default of %s is '%s', not an integer literal" % (path, name, value))
+        found[study] = int(value.rstrip("UL"))
+    return found
+
+
 def _read(directory):
     path = os.path.join(LIB, directory, "LearnerConfig.h")
     try:
@@ -122,10 +159,11 @@ def _read(directory):
     if not found["DRL_VALUE_TABLES"].split():
         raise LearnerError("%s: DRL_VALUE_TABLES names no table" % path)
     messages = _messages(path, found["DRL_MESSAGES"])
+    studies = _studies(path, found["DRL_STUDIES"])
     return Learner(directory, int(found["DRL_ORDER"]), found["DRL_TITLE"],
                    _tables(path, found["DRL_VALUE_TABLES"]), _tables(path, found["DRL_OTHER_TABLES"]),
-                   messages, found["DRL_MICA2"] == "1", _studies(path, found["DRL_STUDIES"]),
-                   _kinds(path, text, messages))
+                   messages, found["DRL_MICA2"] == "1", studies,
+                   _kinds(path, text, messages), _defaults(path, text, studies))
 
 
 @functools.lru_cache(maxsize=None)

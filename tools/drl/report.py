@@ -738,18 +738,28 @@ def _by_learner_and_rho(c):
     return (learners.rank(c["algorithm"]), c["rho"])
 
 
-def _sensitivity(cases, names):
+def _sensitivity(cases, names, study=None):
     """Cases that differ only in one of the -D parameters `names`: [(name,
     group cases, {algorithm: [(value, label, k, n)]})], a group per
-    condition (other -D values kept) with at least two values."""
+    condition (other -D values kept) with at least two values. A case built
+    with no -D at all is, for the learners that take the study's parameter,
+    its point at the learner's default (learners.Learner.defaults)."""
     groups = {}
     for c in cases:
         d = defines_dict(c["defines"])
-        for name in names:
-            if name in d:
-                rest = " ".join("-D%s=%s" % kv for kv in sorted(d.items()) if kv[0] != name)
-                key = (name,) + tuple(rest if k == "defines" else v for k, v in zip(CONDITION, condition_of(c)))
-                groups.setdefault(key, []).append((define_value(d[name]), d[name], c))
+        points = [(name, define_value(d[name]), d[name]) for name in names if name in d]
+        if not d and study is not None:
+            try:
+                learner = learners.get(c["algorithm"])
+            except learners.LearnerError:
+                learner = None
+            if learner is not None and learner.studies.get(study) in names:
+                value = learner.defaults[study]
+                points = [(learner.studies[study], value, "default %d" % value)]
+        for name, value, text in points:
+            rest = " ".join("-D%s=%s" % kv for kv in sorted(d.items()) if kv[0] != name)
+            key = (name,) + tuple(rest if k == "defines" else v for k, v in zip(CONDITION, condition_of(c)))
+            groups.setdefault(key, []).append((value, text, c))
     found = []
     for key in sorted(groups, key=lambda k: (k[0], condition_key(groups[k][0][2]))):
         members = groups[key]
@@ -759,10 +769,16 @@ def _sensitivity(cases, names):
     return found
 
 
-def write_report(out_dir, to_dir, with_memory=True):
+def write_report(out_dir, to_dir, with_memory=True, baseline=None):
     """The report of the runs in out_dir, written into to_dir: report.md,
-    a CSV per table and PNG figures. Returns the files written (paths)."""
+    a CSV per table and PNG figures. Returns the files written (paths).
+    baseline, (runs, what they are), adds runs of another table: the
+    default builds' runs of a sensitivity study that another sweep made."""
     runs, source = load_runs(out_dir)
+    if baseline is not None and runs is not None and len(baseline[0]):
+        import pandas
+        runs = normalise(pandas.concat([runs, baseline[0]], ignore_index=True))
+        source = "%s and %s" % (source, baseline[1])
     if runs is None:
         cases = cases_from_summaries(source)
         source = "%d summaries (summary-*.json) in %s: no per-run table, so no interquartile ranges, bytes or " \
@@ -972,7 +988,7 @@ def write_report(out_dir, to_dir, with_memory=True):
     known = {n for _, _, names, _, _ in STUDIES for n in names}
     others = sorted({n for c in cases for n in defines_dict(c["defines"])} - known)
     for key, what, names, label, values in list(STUDIES) + [(n, n, (n,), None, None) for n in others]:
-        found = _sensitivity(cases, names)
+        found = _sensitivity(cases, names, key)
         md.append("### %s\n\n" % what)
         if not found:
             md.append("The table holds no runs that differ only in %s: run e.g. `lightgrid sweep --param %s=%s`.\n\n"

@@ -6,7 +6,9 @@
   rho 0.1 to 0.4 (rho 0 is the deterministic room of the main sweep), 200
   runs per point;
 - sensitivity: every learner on Setting 2 at each value of gamma, the alpha
-  floor and the epsilon floor (report.STUDIES), 200 runs per point.
+  floor and the epsilon floor (report.STUDIES), 200 runs per point; a
+  learner's default value is its default build, so that point is the main
+  sweep's first 200 seeds of Setting 2, not run twice.
 
 Each sweep's results sit in their own directory under --out, so a rerun
 reuses every current result and runs only what is missing or stale (a
@@ -47,14 +49,18 @@ def plan(main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS):
               ("rho", ["-a", ",".join(RHO_LEARNERS), "-s", SIDE_SETTING, "-e", "full",
                        "--rho", ",".join("%g" % r for r in RHOS), "--runs", str(side_runs)])]
     for study, _, _, _, values in report.STUDIES:
-        takers = {}                        # a study's -D name: the learners that take it under that name
+        takers = {}                        # (its -D name, values but the default): the learners that take them
         for a in everyone:
-            name = learners.get(a).studies.get(study)
+            learner = learners.get(a)
+            name = learner.studies.get(study)
             if name:
-                takers.setdefault(name, []).append(a)
-        for name, algs in takers.items():
+                # A learner's default value is its default build, run by the main sweep (write() reuses it).
+                others = tuple(v for v in values.split(",") if int(v) != learner.defaults[study])
+                if others:
+                    takers.setdefault((name, others), []).append(a)
+        for (name, others), algs in takers.items():
             sweeps.append(("sensitivity", ["-a", ",".join(algs), "-s", SIDE_SETTING, "--runs", str(side_runs),
-                                           "--param", "%s=%s" % (name, values)]))
+                                           "--param", "%s=%s" % (name, ",".join(others))]))
     return [(n, args + ["-n", str(iterations)]) for n, args in sweeps]
 
 
@@ -122,12 +128,36 @@ def _runs(d):
     return report.load_runs(d)[0]
 
 
-def _at(frame, names, value=None):
-    """The runs built with one of the -D parameters `names` (at `value`)."""
-    def hit(text):
+def _at(frame, study, names, value=None):
+    """The runs of a sensitivity study (at `value`): those built with one of
+    its -D parameters `names`, and those built with no -D by a learner that
+    takes the study (its point at the learner's default)."""
+    def hit(algorithm, text):
         d = report.defines_dict(text)
-        return any(n in d and (value is None or report.define_value(d[n]) == value) for n in names)
-    return frame[frame["defines"].map(hit)] if len(frame) else frame
+        if d:
+            return any(n in d and (value is None or report.define_value(d[n]) == value) for n in names)
+        learner = learners.get(algorithm)
+        return learner.studies.get(study) in names and (value is None or learner.defaults[study] == value)
+    if not len(frame):
+        return frame
+    return frame[[hit(a, t) for a, t in zip(frame["algorithm"], frame["defines"])]]
+
+
+def _at_default(algorithm, text):
+    """Whether a run's -D parameters set one of its learner's studied
+    parameters to its default (the default build under another name)."""
+    learner = learners.get(algorithm)
+    d = report.defines_dict(text)
+    return any(name in d and report.define_value(d[name]) == learner.defaults[study]
+               for study, name in learner.studies.items())
+
+
+def default_point(main, side_runs):
+    """The main sweep's runs that are also the side sweeps' default point:
+    Setting SIDE_SETTING, deterministic room, each learner's first side_runs
+    seeds."""
+    base = main[(main["setting"] == SIDE_SETTING) & (main["environment"] == "deterministic")]
+    return base.sort_values(["algorithm", "seed"]).groupby("algorithm", sort=False).head(side_runs)
 
 
 def _share(frame):
@@ -195,11 +225,22 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     under figures_dir/<sweep>/. Returns the files written."""
     for d in dirs.values():
         _runs(d)                           # every sweep's table is there before anything is written
+    if "sensitivity" in dirs:
+        sens = _runs(dirs["sensitivity"])
+        twice = [f for f, a, t in zip(sens["file"], sens["algorithm"], sens["defines"]) if _at_default(a, t)]
+        if twice:
+            raise ResultsError("%s holds %d run%s built at a learner's default value (%s, ...), which the main "
+                               "sweep's runs stand for now: counting both would count those runs twice; move "
+                               "them out of the directory" % (dirs["sensitivity"], len(twice),
+                                                              "" if len(twice) == 1 else "s", twice[0]))
+    main = _runs(dirs["main"])
+    base = default_point(main, side_runs)
+    reused = "the main sweep's first %d seeds of Setting %s (the learners' default builds)" % (side_runs, SIDE_SETTING)
     written = []
     for name, d in dirs.items():
-        written += report.write_report(d, os.path.join(figures_dir, name), with_memory=with_memory and name == "main")
+        written += report.write_report(d, os.path.join(figures_dir, name), with_memory=with_memory and name == "main",
+                                       baseline=(base, reused) if name == "sensitivity" else None)
     rel = os.path.relpath(figures_dir, os.path.dirname(os.path.abspath(doc)))
-    main = _runs(dirs["main"])
     sizes = main.groupby(["algorithm", "setting"]).size()
     out = ["# Results", "",
            "Part of the [README](../README.md). Made by `lightgrid results` (`make results`): the runs of the "
@@ -252,10 +293,9 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     rho_rows = []
     if "rho" in dirs:
         rho = _runs(dirs["rho"])
-        base = main[(main["setting"] == SIDE_SETTING)]
         for a in [x for x in order if x in RHO_LEARNERS]:
             cells = [learners.get(a).title]
-            b = base[base["algorithm"] == a].sort_values("seed").head(side_runs)
+            b = base[base["algorithm"] == a]
             cells.append(_share(b) + " (n=%d)" % len(b))
             for r in RHOS:
                 f = rho[(rho["algorithm"] == a) & ((rho["rho"] - r).abs() < 1e-9)]
@@ -267,21 +307,23 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
 
     sens_rows = []
     if "sensitivity" in dirs:
-        sens = _runs(dirs["sensitivity"])
+        import pandas
+        sens = pandas.concat([_runs(dirs["sensitivity"]), base], ignore_index=True)
         for study, title, names, label, values in report.STUDIES:
             for a in order:
-                g = _at(sens[sens["algorithm"] == a], names)
-                if not len(g):
+                g = _at(sens[sens["algorithm"] == a], study, names)
+                if not (g["defines"] != "").any():          # the default point alone is no study
                     continue
                 cells = [title, learners.get(a).title]
                 for v in values.split(","):
-                    h = _at(g, names, int(v))
+                    h = _at(g, study, names, int(v))
                     cells.append("%s: %s, median %s (n=%d)" % (label(int(v)), _share(h), _median(h).split(" (")[0],
                                                                len(h)))
                 sens_rows.append(cells)
         out += ["## Sensitivity, Setting %s, deterministic room" % SIDE_SETTING, "",
                 "One parameter changed at a time from the learners' defaults; runs converged and median "
-                "iterations to converge at each value.", ""]
+                "iterations to converge at each value. A learner's default value is its default build, so its "
+                "runs there are %s." % reused, ""]
         report._md_table_to(out, ["parameter", "learner", "first value", "second value"], sens_rows)
 
     out += ["## What the numbers say", "", "Who reaches the optimum (converged by the end), by setting:", ""] + \
@@ -311,13 +353,14 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
         lines = []
         for study, title, names, label, values in report.STUDIES:
             for v in values.split(","):
-                d = _at(sens[sens["algorithm"] == dvf], names, int(v))
+                d = _at(sens[sens["algorithm"] == dvf], study, names, int(v))
                 for o in others:
-                    g = _at(sens[sens["algorithm"] == o], names, int(v))
-                    if len(d) and len(g):
+                    g = _at(sens[sens["algorithm"] == o], study, names, int(v))
+                    # The default builds' comparison is the one above, on the main sweep's runs.
+                    if len(d) and len(g) and ((d["defines"] != "").any() or (g["defines"] != "").any()):
                         lines.append("- %s %s: DVF %s." % (title, label(int(v)), _phrase(compare(d, g), dvf, o)))
         if lines:
-            out += ["And under the sensitivity study's parameters (Setting %s, %d runs a point):"
+            out += ["And at the sensitivity study's other values (Setting %s, %d runs a point):"
                     % (SIDE_SETTING, side_runs), ""] + lines + [""]
     os.makedirs(os.path.dirname(os.path.abspath(doc)), exist_ok=True)
     with open(doc, "w") as fh:

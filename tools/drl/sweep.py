@@ -28,7 +28,7 @@ import tempfile
 import time
 import uuid
 
-from . import experiment, paths, runner
+from . import experiment, learners, paths, runner
 
 # Sizes of a sweep: runs (seeds) per grid point and iterations per run.
 PRESETS = {
@@ -37,8 +37,6 @@ PRESETS = {
     "ci": {"runs": 2, "iterations": 300},
 }
 VALUE = re.compile(r"^-?(0[xX][0-9a-fA-F]+|[0-9]+)[uUlL]*$")
-KNOB = re.compile(r"^[ \t]*#[ \t]*ifndef[ \t]+([A-Z][A-Z0-9_]*)[ \t]*\n[ \t]*#[ \t]*define[ \t]+\1[ \t]+([^/\s].*?)[ \t]*$",
-                  re.M)
 
 
 class SweepError(RuntimeError):
@@ -59,7 +57,7 @@ def parameters(algorithm, setting="2"):
     for rel in experiment.read_files(algorithm, sim_dir, seeds):
         if rel.startswith("lib" + os.sep) or rel.startswith(os.path.join("apps", "LightGrid")):
             with open(os.path.join(paths.ROOT, rel), errors="replace") as f:
-                for name, default in KNOB.findall(f.read()):
+                for name, default in learners.GUARDED_DEFINE.findall(f.read()):
                     out.setdefault(name, default)
     return out
 
