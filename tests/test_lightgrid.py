@@ -330,6 +330,46 @@ def test_editing_a_setting_file_reruns_exactly_its_runs_and_a_stale_result_is_re
     assert not [n for n in os.listdir(out) if n.endswith(".tmp")]
 
 
+def test_the_table_alone_is_a_cache_on_the_same_terms_as_the_files(tmp_path):
+    # What lets docs/results/ carry the protocol's runs as tables, without their result files.
+    from drl import runner
+    runs = sweep_of(("gr", "2", 1), ("gr", "2", 2), ("il", "2", 1))
+    out = str(tmp_path)
+    first = runner.run_all(runs, out)
+    assert experiment.write_table(out) == 3
+    table = experiment.read_table(out)
+    for name, r in first.items():
+        row = table[name + ".json"]
+        assert experiment.table_row(experiment.result_from_row(row), name + ".json") == row
+    optimal = room.load_setting(experiment.setting_file("2")).optimal_set()[1]
+    summary = experiment.summarize([first[experiment.run_name(p)] for p in runs[:2]], optimal)
+    for name in first:
+        os.remove(os.path.join(out, name + ".json"))
+    stats = {}
+    again = runner.run_all(runs, out, stats=stats)
+    assert stats == {"reused": 3, "rerun": 0, "new": 0} and not [n for n in os.listdir(out) if n.endswith(".json")]
+    assert experiment.summarize([again[experiment.run_name(p)] for p in runs[:2]], optimal) == summary
+    # Rewriting the table keeps the rows whose runs have no file, beside the ones that do.
+    more = sweep_of(("il", "2", 2))
+    runner.run_all(more, out)
+    experiment.write_table(out)
+    assert sorted(experiment.read_table(out)) == sorted(experiment.run_name(p) + ".json" for p in runs + more)
+    # A row of another build is stale: run again.
+    import pyarrow
+    import pyarrow.parquet
+    rows = list(experiment.read_table(out).values())
+    for r in rows:
+        r["build_hash"] = "0" * 16 if r["algorithm"] == "il" else r["build_hash"]
+    pyarrow.parquet.write_table(pyarrow.Table.from_pylist(rows), os.path.join(out, experiment.TABLE))
+    os.remove(os.path.join(out, experiment.run_name(more[0]) + ".json"))
+    runner.run_all(runs + more, out, stats=stats)
+    assert stats == {"reused": 2, "rerun": 2, "new": 0}
+    # A corrupt table is no cache: the files alone say what is done.
+    open(os.path.join(out, experiment.TABLE), "w").write("not parquet")
+    runner.run_all(runs, out, stats=stats)
+    assert stats == {"reused": 1, "rerun": 0, "new": 2}
+
+
 def test_editing_a_learner_source_reruns_that_learners_runs_only(tmp_path, monkeypatch):
     from drl import runner
     il_source = os.path.join("lib", "drl", "il", "LearnerC.nc")

@@ -103,6 +103,16 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert "the main sweep's first 5 seeds of Setting 2 (the learners' default builds)" in sens
     assert "| DVF | default 32768 (0.5) | 5 |" in sens and "| DVF | 58982 (0.9) | 10 |" in sens
     assert os.path.isfile(tmp_path / "fig" / "main" / "report.md")
+    # The tables behind the write-up are beside it, and seed a later protocol's sweep directories.
+    main_rows = experiment.read_table(dirs["main"])
+    assert experiment.read_table(str(tmp_path / "fig" / "main")) == main_rows
+    assert str(tmp_path / "fig" / "main" / "runs.parquet") in written
+    fresh = str(tmp_path / "again" / "main")
+    archive = str(tmp_path / "fig" / "main" / "runs.parquet")
+    assert results.seed_from_archive(fresh, archive) == len(main_rows) == 120
+    assert experiment.read_table(fresh) == main_rows and os.listdir(fresh) == ["runs.parquet"]
+    assert results.seed_from_archive(fresh, archive) == 0
+    assert results.seed_from_archive(str(tmp_path / "again" / "rho"), str(tmp_path / "none.parquet")) == 0
     # An older protocol's run of the default value under its -D would count twice: refused, nothing written.
     fake_runs(template, dirs["sensitivity"], [("il", "2", "deterministic", 0.2, {"DRL_GAMMA16": "32768U"}, 500,
                                                3000.0, 1)])

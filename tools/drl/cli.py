@@ -398,7 +398,7 @@ def cmd_results(args):
     try:
         if not args.write_only:
             dirs = results.run(args.out, args.runs, args.side_runs, args.iterations, workers=args.workers,
-                               scheduler=args.scheduler, quiet=args.quiet)
+                               scheduler=args.scheduler, quiet=args.quiet, archive=args.figures)
         written = results.write(dirs, args.doc, args.figures, side_runs=args.side_runs)
     except (results.ResultsError, report.ReportError, experiment.ExperimentError) as e:
         fail(str(e))

@@ -650,21 +650,30 @@ def write_result(result, path):
     paths.write_atomic(path, json.dumps(result, indent=1, sort_keys=True) + "\n")
 
 
-def cached(path, p, build_hash):
+def _current(r, p, build_hash):
+    return r.get("build_hash") == build_hash and r.get("params_hash") == params_hash(p) and \
+        all(r.get(k) == v for k, v in p.items())
+
+
+def cached(path, p, build_hash, table=None):
     """What the result file at path holds for the run p of this build:
     ("current", result) when it records both this build's hash and these
     parameters' (and the parameters themselves); ("stale", None) when it is
     another build's or another parameters' result, to be run again and
-    replaced; ("missing", None) when there is no readable file."""
+    replaced; ("missing", None) when there is no readable file. With no
+    file, a row of `table` (read_table) for it stands in (result_from_row)
+    on the same terms."""
     try:
         with open(path) as f:
             r = json.load(f)
     except (OSError, ValueError):
-        return "missing", None
+        row = (table or {}).get(os.path.basename(path))
+        if row is None:
+            return "missing", None
+        return ("current", result_from_row(row)) if _current(row, p, build_hash) else ("stale", None)
     if not isinstance(r, dict):
         return "missing", None
-    if r.get("build_hash") == build_hash and r.get("params_hash") == params_hash(p) and \
-            all(r.get(k) == v for k, v in p.items()):
+    if _current(r, p, build_hash):
         return "current", r
     return "stale", None
 
@@ -719,6 +728,41 @@ def table_row(result, name):
     return row
 
 
+# The result's fields that are dicts, which table_row flattens to PARENT_FIELD.
+NESTED = ("evaluation_messages", "energy_joules", "messages", "cells")
+
+
+def result_from_row(row):
+    """A result rebuilt from its runs.parquet row, for a run whose result
+    file is not there: every field but the lists (curves, snapshots, per
+    mote), the nested dicts (NESTED) put back, so that table_row gives the
+    row again and summarize the same summary."""
+    r = {}
+    for column, value in row.items():
+        if column == "file":
+            continue
+        parent = next((n for n in NESTED if column.startswith(n + "_")), None)
+        if parent is None:
+            r[column] = value
+        else:
+            r.setdefault(parent, {})[column[len(parent) + 1:]] = value
+    return r
+
+
+def read_table(out_dir):
+    """{result file name: row} of out_dir's runs.parquet; {} when there is
+    none; ExperimentError when it is not a readable table."""
+    path = os.path.join(out_dir, TABLE)
+    if not os.path.isfile(path):
+        return {}
+    import pyarrow.parquet
+    try:
+        rows = pyarrow.parquet.read_table(path).to_pylist()
+    except Exception as e:              # pyarrow's errors have no common base class
+        raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
+    return {r["file"]: r for r in rows if r.get("file")}
+
+
 def is_result_name(name):
     return name.endswith(".json") and not name.startswith(("summary-", "."))
 
@@ -726,11 +770,16 @@ def is_result_name(name):
 def write_table(out_dir, results=None):
     """runs.parquet in out_dir, written aside and moved in: a row for every
     run result file in the directory (results: {file name: result} already
-    in memory, read from disk otherwise), sorted by file name. Returns the
-    number of rows."""
+    in memory, read from disk otherwise) and every row of the table before
+    whose run has no file (read_table: a table is a record of its own),
+    sorted by file name. Returns the number of rows."""
     import pyarrow
     import pyarrow.parquet
     results = dict(results or {})
+    try:
+        kept = read_table(out_dir)
+    except ExperimentError:
+        kept = {}                        # an unreadable table is rewritten from the files
     for name in sorted(os.listdir(out_dir)):
         if is_result_name(name) and name not in results:
             try:
@@ -740,6 +789,9 @@ def write_table(out_dir, results=None):
                 continue
             if isinstance(r, dict) and "params_hash" in r:
                 results[name] = r
+    for name, row in kept.items():
+        if name not in results and not os.path.exists(os.path.join(out_dir, name)):
+            results[name] = result_from_row(row)
     rows = [table_row(results[n], n) for n in sorted(results)]
     columns = []
     for row in rows:

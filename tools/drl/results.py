@@ -64,13 +64,40 @@ def plan(main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS):
     return [(n, args + ["-n", str(iterations)]) for n, args in sweeps]
 
 
+def seed_from_archive(d, archive):
+    """Adds to sweep directory d's runs.parquet the rows of the archived
+    table (the copy write() keeps beside the write-up) whose runs d has no
+    record of: the sweep reads them as results (runner.plan) where they are
+    current, and runs again what they are not. Returns how many it added."""
+    rows = experiment.read_table(os.path.dirname(archive)) if os.path.isfile(archive) else {}
+    if not rows:
+        return 0
+    os.makedirs(d, exist_ok=True)
+    try:
+        known = experiment.read_table(d)
+    except experiment.ExperimentError:
+        known = {}                         # unreadable: write_table makes it again from the files
+    add = {n: experiment.result_from_row(r) for n, r in rows.items()
+           if n not in known and not os.path.exists(os.path.join(d, n))}
+    if add:
+        experiment.write_table(d, add)
+    return len(add)
+
+
 def run(out_root, main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS, workers=None,
-        scheduler=None, quiet=False):
+        scheduler=None, quiet=False, archive=None):
     """Runs every sweep of the plan (each a `lightgrid sweep`, which reuses
-    current results); returns {sweep name: its results directory}."""
+    current results, those of the tables under `archive`, the write-up's
+    directory, too: seed_from_archive); returns {sweep name: its results
+    directory}."""
     dirs = {}
     for name, args in plan(main_runs, side_runs, iterations):
         d = os.path.join(out_root, name)
+        if archive and name not in dirs:
+            added = seed_from_archive(d, os.path.join(archive, name, experiment.TABLE))
+            if added and not quiet:
+                print("lightgrid results: %d runs of %s read into %s" % (
+                    added, os.path.join(archive, name, experiment.TABLE), d), file=sys.stderr)
         cmd = [sys.executable, "-c", "from drl.cli import main; main()", "sweep", "-o", d, "--json"] + args
         if workers:
             cmd += ["-j", str(workers)]
@@ -240,6 +267,11 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     for name, d in dirs.items():
         written += report.write_report(d, os.path.join(figures_dir, name), with_memory=with_memory and name == "main",
                                        baseline=(base, reused) if name == "sensitivity" else None)
+        # The runs behind the tables, which the next `lightgrid results` reuses where still current.
+        table = os.path.join(figures_dir, name, experiment.TABLE)
+        with open(os.path.join(d, experiment.TABLE), "rb") as f:
+            paths.write_atomic(table, f.read())
+        written.append(table)
     rel = os.path.relpath(figures_dir, os.path.dirname(os.path.abspath(doc)))
     sizes = main.groupby(["algorithm", "setting"]).size()
     out = ["# Results", "",

@@ -60,7 +60,10 @@ def plan(runs, out_dir, force=False, prepared=None):
     files hold: (results by name of the current ones, [(name, path, params,
     build) to run], counts) with counts {"reused", "rerun", "new"}: rerun
     counts the stale results (another build's or parameters') and, with
-    force, the current ones too."""
+    force, the current ones too. A run whose result file is gone but whose
+    row is in out_dir's runs.parquet is read from the row
+    (experiment.cached), so a table alone, e.g. a copy of the one
+    docs/results/ holds, is a cache of its own."""
     builds = dict(prepared or {})
     for p in runs:
         key = experiment.config_of(p)
@@ -68,11 +71,15 @@ def plan(runs, out_dir, force=False, prepared=None):
             builds[key] = experiment.prepare(*key)
     results, todo = {}, []
     counts = {"reused": 0, "rerun": 0, "new": 0}
+    try:
+        table = experiment.read_table(out_dir)   # its rows stand in for result files that are gone
+    except experiment.ExperimentError:
+        table = {}                               # unreadable: the files alone say what is done
     for p in runs:
         name = experiment.run_name(p)
         path = os.path.join(out_dir, name + ".json")
         b = builds[experiment.config_of(p)]
-        state, done = experiment.cached(path, p, b["hash"])
+        state, done = experiment.cached(path, p, b["hash"], table)
         if state == "current" and not force:
             results[name] = done
             counts["reused"] += 1
