@@ -330,6 +330,23 @@ def test_editing_a_setting_file_reruns_exactly_its_runs_and_a_stale_result_is_re
     assert not [n for n in os.listdir(out) if n.endswith(".tmp")]
 
 
+def test_two_clones_of_the_tree_hash_a_build_alike(tmp_path):
+    # The flags and the generated headers name the checkout's path; the hash must not see it.
+    import shutil
+    from drl import paths
+    sim_dir = experiment.build("gr", "2")
+    copy = tmp_path / "gr-setting2"
+    shutil.copytree(os.path.dirname(sim_dir), copy, symlinks=True)
+    moved = 0
+    for f in [copy / "sim" / "flags"] + sorted((copy / "gen").iterdir()):
+        text = f.read_text()
+        moved += paths.ROOT in text
+        f.write_text(text.replace(paths.ROOT, "."))        # what the hash reads of any clone's
+    assert moved >= 2
+    setting = experiment.setting_file("2")
+    assert experiment.build_hash("gr", str(copy / "sim"), setting) == experiment.build_hash("gr", sim_dir, setting)
+
+
 def test_the_table_alone_is_a_cache_on_the_same_terms_as_the_files(tmp_path):
     # What lets docs/results/ carry the protocol's runs as tables, without their result files.
     from drl import runner

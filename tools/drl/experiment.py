@@ -253,9 +253,9 @@ def read_files(algorithm, sim_dir, seeds=()):
 def build_hash(algorithm, sim_dir, setting_path, charges=None):
     """16 hex digits of sha256 over what the build in sim_dir was made from:
     each input's path and content (build_inputs, and what read_files finds
-    the build read beyond them), the build's flags file
-    (the checkout's path taken out, so two clones agree), its generated
-    headers (the setting's constants, the VE plan), the setting file's text
+    the build read beyond them), the build's flags file and its generated
+    headers (the setting's constants, the VE plan), the checkout's path
+    taken out of both so that two clones agree, the setting file's text
     (the room reads it at run time too), and the handler table's when the
     CPU is charged from one."""
     h = hashlib.sha256()
@@ -267,7 +267,10 @@ def build_hash(algorithm, sim_dir, setting_path, charges=None):
     gen = os.path.join(os.path.dirname(sim_dir), "gen")
     for name in sorted(os.listdir(gen)) if os.path.isdir(gen) else ():
         if not name.endswith(".tmp"):
-            h.update(("gen/%s %s\n" % (name, file_digest(os.path.join(gen, name)))).encode())
+            # Generated headers name their setting file's path in a comment.
+            with open(os.path.join(gen, name), "rb") as f:
+                text = f.read().replace(paths.ROOT.encode(), b".")
+            h.update(("gen/%s %s\n" % (name, hashlib.sha256(text).hexdigest())).encode())
     h.update(("setting %s\n" % file_digest(setting_path)).encode())
     if charges:
         h.update(("charges %s\n" % file_digest(charges)).encode())
