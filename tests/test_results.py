@@ -81,7 +81,13 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
         ("dvf", "2", "deterministic", 0.2, {"DRL_GAMMA16": "58982"}, None, 3000.0, 10),
         ("il", "2", "deterministic", 0.2, {"DRL_ALPHA_SHIFT": "6"}, 1000, 3000.0, 10)])
     doc = tmp_path / "results.md"
+    (tmp_path / "fig" / "rho").mkdir(parents=True)
+    (tmp_path / "fig" / "rho" / "convergence-of-runs-gone.png").write_bytes(b"old")
+    (tmp_path / "fig" / "rho" / "notes.txt").write_text("mine")
     written = results.write(dirs, str(doc), str(tmp_path / "fig"), side_runs=5, with_memory=False)
+    # An older write-up's figure goes; what the write-up never makes stays.
+    assert sorted(os.listdir(tmp_path / "fig" / "rho")) == sorted(
+        [os.path.basename(w) for w in written if os.path.dirname(w) == str(tmp_path / "fig" / "rho")] + ["notes.txt"])
     text = doc.read_text()
     assert written[0] == str(doc) and all(os.path.exists(w) for w in written)
     assert "hold 30 runs per learner and setting, not the protocol's 2,000" in text

@@ -36,6 +36,7 @@ RHO_LEARNERS = ("il", "dvf", "optdrl", "fmq")
 RHOS = (0.1, 0.2, 0.3, 0.4)
 CLAIM = ("dvf", ("il", "optdrl", "fmq"))      # the thesis: DVF beats these in speed and energy
 SIGNIFICANT = 0.05
+REPORT_FILES = (".md", ".csv", ".png", ".parquet")      # what write() puts in a sweep's report directory
 
 
 class ResultsError(experiment.ExperimentError):
@@ -272,6 +273,11 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
         with open(os.path.join(d, experiment.TABLE), "rb") as f:
             paths.write_atomic(table, f.read())
         written.append(table)
+        # A figure or table this write-up did not make is an older one's, of runs no longer there.
+        for f in os.listdir(os.path.join(figures_dir, name)):
+            path = os.path.join(figures_dir, name, f)
+            if f.endswith(REPORT_FILES) and path not in written:
+                os.remove(path)
     rel = os.path.relpath(figures_dir, os.path.dirname(os.path.abspath(doc)))
     sizes = main.groupby(["algorithm", "setting"]).size()
     out = ["# Results", "",
