@@ -125,10 +125,10 @@ def _defaults(path, text, studies):
         common = f.read()
     found = {}
     for study, name in studies.items():
-        if len(re.findall(r"^#define\s+%s\s" % name, text, re.M)) > (_guarded_default(name, text) is not None):
+        value = _guarded_default(name, text)
+        if len(re.findall(r"^#define\s+%s\s" % name, text, re.M)) > (value is not None):
             raise LearnerError("%s: DRL_STUDIES names %s, which it #defines without an #ifndef guard, so a -D "
                                "of it cannot take effect" % (path, name))
-        value = _guarded_default(name, text)
         if value is None:
             value = _guarded_default(name, common)
         if value is None:

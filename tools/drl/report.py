@@ -738,6 +738,24 @@ def _by_learner_and_rho(c):
     return (learners.rank(c["algorithm"]), c["rho"])
 
 
+def study_points(algorithm, defines, names, study=None):
+    """[(name, value, text)]: the points of a study (its -D parameters
+    `names`) that a run built with `defines` is: each of them it sets, or,
+    built with no -D at all by a learner that takes the study, the learner's
+    default (learners.Learner.defaults)."""
+    d = defines_dict(defines)
+    if d or study is None:
+        return [(name, define_value(d[name]), d[name]) for name in names if name in d]
+    try:
+        learner = learners.get(algorithm)
+    except learners.LearnerError:
+        return []
+    name = learner.studies.get(study)
+    if name not in names:
+        return []
+    return [(name, learner.defaults[study], "default %d" % learner.defaults[study])]
+
+
 def _sensitivity(cases, names, study=None):
     """Cases that differ only in one of the -D parameters `names`: [(name,
     group cases, {algorithm: [(value, label, k, n)]})], a group per
@@ -747,16 +765,7 @@ def _sensitivity(cases, names, study=None):
     groups = {}
     for c in cases:
         d = defines_dict(c["defines"])
-        points = [(name, define_value(d[name]), d[name]) for name in names if name in d]
-        if not d and study is not None:
-            try:
-                learner = learners.get(c["algorithm"])
-            except learners.LearnerError:
-                learner = None
-            if learner is not None and learner.studies.get(study) in names:
-                value = learner.defaults[study]
-                points = [(learner.studies[study], value, "default %d" % value)]
-        for name, value, text in points:
+        for name, value, text in study_points(c["algorithm"], c["defines"], names, study):
             rest = " ".join("-D%s=%s" % kv for kv in sorted(d.items()) if kv[0] != name)
             key = (name,) + tuple(rest if k == "defines" else v for k, v in zip(CONDITION, condition_of(c)))
             groups.setdefault(key, []).append((value, text, c))

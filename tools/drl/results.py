@@ -161,11 +161,7 @@ def _at(frame, study, names, value=None):
     its -D parameters `names`, and those built with no -D by a learner that
     takes the study (its point at the learner's default)."""
     def hit(algorithm, text):
-        d = report.defines_dict(text)
-        if d:
-            return any(n in d and (value is None or report.define_value(d[n]) == value) for n in names)
-        learner = learners.get(algorithm)
-        return learner.studies.get(study) in names and (value is None or learner.defaults[study] == value)
+        return any(value is None or v == value for _, v, _ in report.study_points(algorithm, text, names, study))
     if not len(frame):
         return frame
     return frame[[hit(a, t) for a, t in zip(frame["algorithm"], frame["defines"])]]
@@ -251,17 +247,16 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     """docs/results.md from the sweeps' directories, with each sweep's full
     report (report.write_report; the main one's memory table with_memory)
     under figures_dir/<sweep>/. Returns the files written."""
-    for d in dirs.values():
-        _runs(d)                           # every sweep's table is there before anything is written
+    tables = {name: _runs(d) for name, d in dirs.items()}   # every table is there before anything is written
     if "sensitivity" in dirs:
-        sens = _runs(dirs["sensitivity"])
+        sens = tables["sensitivity"]
         twice = [f for f, a, t in zip(sens["file"], sens["algorithm"], sens["defines"]) if _at_default(a, t)]
         if twice:
             raise ResultsError("%s holds %d run%s built at a learner's default value (%s, ...), which the main "
                                "sweep's runs stand for now: counting both would count those runs twice; move "
                                "them out of the directory" % (dirs["sensitivity"], len(twice),
                                                               "" if len(twice) == 1 else "s", twice[0]))
-    main = _runs(dirs["main"])
+    main = tables["main"]
     base = default_point(main, side_runs)
     reused = "the main sweep's first %d seeds of Setting %s (the learners' default builds)" % (side_runs, SIDE_SETTING)
     written = []
@@ -330,7 +325,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
 
     rho_rows = []
     if "rho" in dirs:
-        rho = _runs(dirs["rho"])
+        rho = tables["rho"]
         for a in [x for x in order if x in RHO_LEARNERS]:
             cells = [learners.get(a).title]
             b = base[base["algorithm"] == a]
@@ -346,7 +341,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
     sens_rows = []
     if "sensitivity" in dirs:
         import pandas
-        sens = pandas.concat([_runs(dirs["sensitivity"]), base], ignore_index=True)
+        sens = pandas.concat([tables["sensitivity"], base], ignore_index=True)
         for study, title, names, label, values in report.STUDIES:
             for a in order:
                 g = _at(sens[sens["algorithm"] == a], study, names)
