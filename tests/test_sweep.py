@@ -2,6 +2,7 @@
 writing the files `lightgrid run` writes, cached the same way; its bad input
 refused before any run; two sweeps sharing a results directory."""
 
+import io
 import json
 import os
 import socket
@@ -12,7 +13,7 @@ import time
 import pytest
 from conftest import ROOT, one_error_line, run
 
-from drl import experiment
+from drl import experiment, runner
 
 LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
 DASK = os.path.join(ROOT, ".venv", "bin", "dask")
@@ -142,3 +143,40 @@ def test_a_sweep_on_a_scheduler_with_dask_workers(tmp_path):
             except subprocess.TimeoutExpired:
                 p.kill()
         log.close()
+
+
+class _Log(io.StringIO):
+    def isatty(self):
+        return False
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_into_a_log_is_a_whole_line_a_minute_and_on_a_terminal_one_line_rewritten():
+    t = [0.0]
+    log = _Log()
+    bar = runner.Progress(10, True, out=log, every=60.0, clock_fn=lambda: t[0])
+    for k in range(9):
+        t[0] += 25.0                 # a run every 25 s: a line at 75, 150 and 225 s
+        bar.update("run%d" % k)
+    lines = log.getvalue().splitlines()
+    assert [l.split()[1] for l in lines] == ["3/10", "6/10", "9/10"], lines
+    assert "0.04 runs/s" in lines[0] and "about 2:55 left" in lines[0], lines[0]
+    t[0] += 1.0
+    bar.update("run9")               # the last run always says so
+    assert log.getvalue().splitlines()[-1].startswith("run 10/10 (100%)  run9")
+    assert "\r" not in log.getvalue()
+
+    term = _Terminal()
+    bar = runner.Progress(2, True, out=term, clock_fn=lambda: t[0])
+    bar.update("a")
+    bar.update("b")
+    assert term.getvalue().count("\r\033[K") == 2 and term.getvalue().endswith("\n")
+    quiet = _Log()
+    bar = runner.Progress(2, False, out=quiet, clock_fn=lambda: t[0])
+    bar.update("a")
+    bar.update("b")
+    assert quiet.getvalue() == ""

@@ -181,7 +181,7 @@ def cmd_run(args):
     stats = {}
     try:
         results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
-                                 progress=sys.stderr.isatty() and not args.quiet, stats=stats)
+                                 progress=not args.quiet, stats=stats)
     except runner.Interrupted as e:
         print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "
               "the same command resumes from there" % (e.done, e.total, args.out), file=sys.stderr)
@@ -254,7 +254,7 @@ def cmd_sweep(args):
                                    len(client.scheduler_info()["workers"]),
                                    "" if len(client.scheduler_info()["workers"]) == 1 else "s"), file=sys.stderr)
         results = sweep.run_sweep(all_runs, args.out, client, force=args.force,
-                                  progress=sys.stderr.isatty() and not quiet, stats=stats, ship=args.ship,
+                                  progress=not quiet, stats=stats, ship=args.ship,
                                   prepared=prepared)
     except runner.Interrupted as e:
         print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "

@@ -26,25 +26,35 @@ class Interrupted(Exception):
 
 
 class Progress:
-    """One line on a terminal, rewritten as runs finish."""
+    """Runs done, runs a second and time left. On a terminal one line,
+    rewritten as runs finish; into a log (stderr redirected, a sweep left
+    running under nohup) a whole line every `every` seconds, so the log
+    says how far a long sweep is without a line per run."""
 
-    def __init__(self, total, enabled, out=sys.stderr, note=""):
+    def __init__(self, total, enabled, out=sys.stderr, note="", every=60.0, clock_fn=time.monotonic):
         self.total, self.enabled, self.out, self.note = total, enabled, out, note
+        self.every, self.clock = every, clock_fn
+        self.rewrite = enabled and hasattr(out, "isatty") and out.isatty()
         self.done = 0
-        self.start = time.monotonic()
+        self.start = self.last = clock_fn()
 
     def update(self, name):
         self.done += 1
         if not self.enabled:
             return
-        elapsed = time.monotonic() - self.start
+        now = self.clock()
+        if not self.rewrite and now - self.last < self.every and self.done < self.total:
+            return
+        self.last = now
+        elapsed = now - self.start
         eta = elapsed / self.done * (self.total - self.done)
         line = "run %d/%d (%d%%)  %s  %.2f runs/s, elapsed %s, about %s left%s" % (
             self.done, self.total, 100 * self.done // self.total, name, self.done / max(elapsed, 1e-9),
             clock(elapsed), clock(eta), self.note)
-        self.out.write("\r\033[K" + line)
-        if self.done == self.total:
-            self.out.write("\n")
+        if self.rewrite:
+            self.out.write("\r\033[K" + line + ("\n" if self.done == self.total else ""))
+        else:
+            self.out.write(line + "\n")
         self.out.flush()
 
 
