@@ -9,7 +9,7 @@ import re
 import pytest
 
 from conftest import ROOT, run
-from drl import experiment, room
+from drl import dump, experiment, messages, room
 
 LIGHTGRID = os.path.join(ROOT, "scripts", "lightgrid")
 SETTING2 = os.path.join(ROOT, "lib", "lightgrid", "settings", "setting2.conf")
@@ -448,3 +448,34 @@ def test_same_named_setting_files_keep_separate_builds_results_and_a_table(tmp_p
     r = json.load(open(out / files[0]))
     assert row["mean_global_reward"] == r["mean_global_reward"] and row["build_hash"] == r["build_hash"]
     assert row["cells_lit_once"] == r["cells"]["lit_once"]
+
+
+def test_serial_reports_keep_what_a_result_takes_from_every_report():
+    """The run's decoder keeps the count of status reports, the last one and
+    the last traffic report of each kind; the general decoder (dump), over
+    every report, gives the same; a report of the wrong size and a bad CRC
+    are counted corrupt."""
+    from tinyos import serial
+    status_cls, traffic_cls = experiment.message_classes()
+
+    def report(cls, **values):
+        m = cls()
+        for k, v in values.items():
+            getattr(m, "set_" + k)(v)
+        return serial.encode_am(cls.get_amType(), bytes(m.dataGet()))
+
+    stream = b"".join([
+        report(status_cls, iteration=10), report(traffic_cls, kind=1, sent=3),
+        report(traffic_cls, kind=0x41, sent=1), report(traffic_cls, kind=1, sent=4),
+        serial.encode_am(status_cls.get_amType(), b"\x00" * 3),          # too short a status
+        report(status_cls, iteration=20)[:-3] + b"\x00\x00\x7e",          # a bad CRC
+        report(traffic_cls, kind=0x80, sent=9), report(status_cls, iteration=30),
+        report(traffic_cls, kind=1, sent=5)])
+    count, final, traffic, corrupt = experiment.serial_reports(stream, status_cls, traffic_cls)
+    assert (count, final["iteration"], corrupt) == (2, 30, 2)
+    assert [(t["kind"], t["sent"]) for t in traffic] == [(1, 5), (0x41, 1), (0x80, 9)]
+    every = [r for r in dump.decode_stream(stream, traffic_cls)[0] if r["am_type"] == traffic_cls.get_amType()]
+    for evaluation in (False, True):
+        assert experiment.last_traffic_by_kind(traffic, evaluation) == \
+            tuple({k: {f: t[f] for f in messages.fields(traffic_cls) + ["kind"]} for k, t in part.items()}
+                  for part in experiment.last_traffic_by_kind(every, evaluation))

@@ -26,6 +26,8 @@ import re
 import statistics
 import tempfile
 
+from tinyos import serial
+
 from . import dump, handlers, learners, messages, paths, room, simrun
 
 APP = "LightGrid"
@@ -372,19 +374,49 @@ def last_traffic_by_kind(traffic, evaluation=False):
 
 
 def serial_reports(data, status_cls, traffic_cls):
-    """Status and traffic records of one mote's serial stream; the corrupt
-    frames counted (a simulated stream should have none)."""
-    records, stats = dump.decode_stream(data, status_cls)
-    status, traffic = [], []
+    """What a run's result takes from one mote's serial stream: (the number
+    of status reports, the last one's fields or None, the last
+    lightgrid_traffic report of each kind byte as dicts in the order the
+    kinds first appear, the corrupt frames counted). A simulated stream
+    should have no corrupt frame; a report whose payload is not its
+    struct's size is counted as one. This runs once a mote a run, over
+    thousands of reports: each report is one struct unpack, and only the
+    reports kept become dicts (last_traffic_by_kind gives the same answer
+    from these as from every report)."""
+    frames, stats = serial.decode_frames(data)
     status_type, traffic_type = status_cls.get_amType(), traffic_cls.get_amType()
-    decode_traffic = messages.decoder(traffic_cls)
-    for r in records:
-        if r["am_type"] == status_type:
-            status.append(r)
-        elif r["am_type"] == traffic_type:
-            r.update(decode_traffic(bytes.fromhex(r.pop("payload"))))
-            traffic.append(r)
-    return status, traffic, dump.corrupt_count(stats)
+    status_size, traffic_size = status_cls().data_length, traffic_cls().data_length
+    traffic_names = messages.fields(traffic_cls)
+    unpack_traffic = messages.decoder(traffic_cls).unpack
+    kind_at = traffic_names.index("kind")
+    reports, last_status, last_traffic = 0, None, {}
+    for f in frames:
+        if f.protocol == serial.PROTO_ACK:
+            continue
+        d = f.data
+        if f.dispatch != serial.DISPATCH_AM or len(d) < serial.AM_HEADER_LEN or \
+                d[4] != len(d) - serial.AM_HEADER_LEN:
+            stats.too_short += 1
+            continue
+        am_type, size = d[6], len(d) - serial.AM_HEADER_LEN
+        if am_type == status_type:
+            if size != status_size:
+                stats.too_short += 1
+                continue
+            reports += 1
+            last_status = d
+        elif am_type == traffic_type:
+            if size != traffic_size:
+                stats.too_short += 1
+                continue
+            values = unpack_traffic(d[serial.AM_HEADER_LEN:])
+            last_traffic[values[kind_at]] = values
+    final = None
+    if last_status:
+        decoded = messages.decoder(status_cls)(last_status[serial.AM_HEADER_LEN:])
+        final = {k: decoded[k] for k in messages.fields(status_cls)}
+    traffic = [dict(zip(traffic_names, v)) for v in last_traffic.values()]
+    return reports, final, traffic, dump.corrupt_count(stats)
 
 
 # The spec's evaluation phases (Metrics): every 500 iterations and after the
@@ -535,10 +567,9 @@ def result_of(p, res, streams, status_cls, traffic_cls):
     kinds, evaluation_kinds = {}, {}
     evaluation_acts = 0
     for m in sorted(room):
-        status, traffic, bad = serial_reports(streams[m], status_cls, traffic_cls)
+        status_reports, final, traffic, bad = serial_reports(streams[m], status_cls, traffic_cls)
         corrupt += bad
         s, r = sim[m], room[m]
-        final = status[-1] if status else None
         for part, key in (("total", "energy_j"), ("cpu", "cpu_j"), ("radio", "radio_j"), ("led", "led_j")):
             energy[part] = _add(energy[part], simrun.figure(s[key]))
         last_traffic, room_traffic = last_traffic_by_kind(traffic)
@@ -564,8 +595,8 @@ def result_of(p, res, streams, status_cls, traffic_cls):
                       "rx_missed": int(s["missed"])},
             "room": {"observations": int(r["observations"]), "reward_sum": int(r["reward_sum"]),
                      "level": int(r["level"]), "state": int(r["state"])},
-            "reports": len(status),
-            "final_report": {k: final[k] for k in messages.fields(status_cls)} if final else None,
+            "reports": status_reports,
+            "final_report": final,
             "traffic": [dict((f, t[f]) for f in messages.fields(traffic_cls))
                         for _, t in sorted(last_traffic.items())],
             "room_traffic": {name: {f: t[f] for f in TRAFFIC_FIELDS} for name, t in room_traffic.items()},
