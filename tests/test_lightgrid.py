@@ -479,3 +479,19 @@ def test_serial_reports_keep_what_a_result_takes_from_every_report():
         assert experiment.last_traffic_by_kind(traffic, evaluation) == \
             tuple({k: {f: t[f] for f in messages.fields(traffic_cls) + ["kind"]} for k, t in part.items()}
                   for part in experiment.last_traffic_by_kind(every, evaluation))
+
+
+def test_a_sweep_keeps_a_compact_result_that_gives_the_same_row_and_summary(tmp_path):
+    from drl import runner
+    runs = [experiment.params("il", 2, iterations=2000, seed=s) for s in (1, 2)]
+    kept = runner.run_all(runs, str(tmp_path))
+    for p in runs:
+        name = experiment.run_name(p)
+        with open(tmp_path / (name + ".json")) as f:
+            whole = json.load(f)
+        assert "motes" in whole and "motes" not in kept[name] and "windows" not in kept[name]
+        assert experiment.table_row(kept[name], "f") == experiment.table_row(whole, "f")
+    wholes = [json.load(open(tmp_path / (experiment.run_name(p) + ".json"))) for p in runs]
+    optimal = room.load_setting(experiment.setting_file("2")).optimal_set()[1]
+    assert experiment.summarize([kept[experiment.run_name(p)] for p in runs], optimal) == \
+        experiment.summarize(wholes, optimal)

@@ -783,6 +783,15 @@ def result_from_row(row):
     return r
 
 
+def compact(result):
+    """What a sweep keeps in memory of a run once its file is written: the
+    fields its table row holds (result_from_row), a quarter of the whole
+    result's memory (14 KB against 60 for a CQL run), so a protocol of
+    80,000 runs holds about 1 GB, not 5. table_row and summarize give the
+    same from it as from the whole result."""
+    return result_from_row(table_row(result, None))
+
+
 def read_table(out_dir):
     """{result file name: row} of out_dir's runs.parquet; {} when there is
     none; ExperimentError when it is not a readable table."""

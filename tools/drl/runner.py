@@ -67,8 +67,8 @@ def plan(runs, out_dir, force=False, prepared=None):
     """Each configuration prepared once (experiment.prepare: built, hashed;
     or taken from `prepared`, {experiment.config_of key: build}, when the
     caller has just prepared it), and the runs sorted by what their result
-    files hold: (results by name of the current ones, [(name, path, params,
-    build) to run], counts) with counts {"reused", "rerun", "new"}: rerun
+    files hold: (compact results (experiment.compact) by name of the
+    current ones, [(name, path, params, build) to run], counts) with counts {"reused", "rerun", "new"}: rerun
     counts the stale results (another build's or parameters') and, with
     force, the current ones too. A run whose result file is gone but whose
     row is in out_dir's runs.parquet is read from the row
@@ -91,7 +91,7 @@ def plan(runs, out_dir, force=False, prepared=None):
         b = builds[experiment.config_of(p)]
         state, done = experiment.cached(path, p, b["hash"], table)
         if state == "current" and not force:
-            results[name] = done
+            results[name] = experiment.compact(done)
             counts["reused"] += 1
         else:
             todo.append((name, path, p, b))
@@ -115,7 +115,8 @@ def run_one(item):
 
 
 def run_all(runs, out_dir, jobs=1, force=False, progress=False, stats=None):
-    """Results by run name for every run (dicts of experiment.params). With
+    """Compact results (experiment.compact: what the table and summaries
+    take) by run name for every run (dicts of experiment.params). With
     stats, a dict, its "reused", "rerun" and "new" say how many runs were
     read back, run again over a stale result, and run for the first time."""
     results, todo, counts = plan(runs, out_dir, force)
@@ -131,7 +132,7 @@ def run_all(runs, out_dir, jobs=1, force=False, progress=False, stats=None):
         try:
             for f in concurrent.futures.as_completed(futures):
                 name, r = f.result()
-                results[name] = r
+                results[name] = experiment.compact(r)
                 bar.update(name)
         except KeyboardInterrupt:
             for f in futures:

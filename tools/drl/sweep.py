@@ -234,8 +234,8 @@ def work(p, build):
 def run_sweep(runs, out_dir, client, force=False, progress=False, stats=None, ship="auto", out=sys.stderr,
               prepared=None):
     """Every run of `runs` (experiment.params dicts) on the client's
-    cluster, its result file written into out_dir as it comes back; results
-    by run name. Builds are made and hashed here, once per configuration
+    cluster, its result file written into out_dir as it comes back; compact
+    results (experiment.compact) by run name. Builds are made and hashed here, once per configuration
     (runner.plan; `prepared` holds those the caller has made already), and
     current result files are read back, not rerun. ship:
     "auto" (paths if the workers share this machine's files, bytes if not),
@@ -276,7 +276,7 @@ def run_sweep(runs, out_dir, client, force=False, progress=False, stats=None, sh
                 raise SweepError("%s: %s" % (name, str(e).strip().splitlines()[0] if str(e).strip()
                                              else type(e).__name__))
             experiment.write_result(r, path)
-            results[name] = r
+            results[name] = experiment.compact(r)
             done += 1
             bar.update(name)
     except KeyboardInterrupt:
