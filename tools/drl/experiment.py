@@ -836,9 +836,7 @@ def write_table(out_dir, results=None):
         if name not in results and not os.path.exists(os.path.join(out_dir, name)):
             results[name] = result_from_row(row)
     rows = [table_row(results[n], n) for n in sorted(results)]
-    columns = []
-    for row in rows:
-        columns += [c for c in row if c not in columns]
+    columns = list(dict.fromkeys(c for row in rows for c in row))   # in order of first appearance
     table = pyarrow.Table.from_pydict({c: [row.get(c) for row in rows] for c in columns})
     sink = pyarrow.BufferOutputStream()
     pyarrow.parquet.write_table(table, sink)
