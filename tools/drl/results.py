@@ -284,7 +284,8 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
            "[main](%s/main/report.md), [rho](%s/rho/report.md) and [sensitivity](%s/sensitivity/report.md)."
            % (format(ITERATIONS, ","), experiment.EVALUATE_EVERY, experiment.EVALUATE_STEPS, rel, rel, rel), ""]
     if sizes.min() < MAIN_RUNS:
-        held = "%d" % sizes.min() if sizes.min() == sizes.max() else "%d to %d" % (sizes.min(), sizes.max())
+        held = format(sizes.min(), ",") if sizes.min() == sizes.max() else "%s to %s" % (
+            format(sizes.min(), ","), format(sizes.max(), ","))
         out += ["**Sample size.** These tables hold %s runs per learner and setting, not the protocol's "
                 "%s: `lightgrid results` at its defaults adds the missing seeds to the same directories, "
                 "reusing every run already made." % (held, format(MAIN_RUNS, ",")), ""]
@@ -300,7 +301,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
         for s in settings:
             f = main[(main["algorithm"] == a) & (main["setting"] == s)]
             if len(f):
-                rows.append([learners.get(a).title, str(f["setting_name"].iloc[0]), str(len(f)), _share(f),
+                rows.append([learners.get(a).title, str(f["setting_name"].iloc[0]), format(len(f), ","), _share(f),
                              _median(f), _energy(f)])
     report._md_table_to(out, ["learner", "setting", "runs", "converged", "median iterations to converge", "energy"], rows)
     unknown = [learners.get(a).title for a in order if not learners.get(a).mica2]
