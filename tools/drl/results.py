@@ -211,8 +211,23 @@ def _energy(frame):
 
 
 def _half(x):
-    """An interval's half-width, to a tenth below 10."""
-    return "%.1f" % x if x < 10 else "%.0f" % x
+    """An interval's half-width: whole above 10, two significant digits
+    below (a deterministic room's energies differ by hundredths of a joule
+    from run to run, which "0.0" hid)."""
+    if x >= 10:
+        return "%.0f" % x
+    if x >= 1:
+        return "%.1f" % x
+    if x < 0.0001:
+        return "0" if x == 0 else "< 0.0001"
+    return ("%.5f" % float("%.2g" % x)).rstrip("0")
+
+
+def _p(p):
+    """A p value as the write-up states it: the rank test's normal
+    approximation says nothing useful below 1e-10 (and underflows to 0 far
+    below), so such values are given as a bound."""
+    return "p < 1e-10" if p < 1e-10 else "p = %.2g" % p
 
 
 def compare(a, b):
@@ -232,10 +247,10 @@ def compare(a, b):
 def _phrase(c, a, b):
     ta, tb = learners.get(a).title, learners.get(b).title
     if c["faster"] is None:
-        speed = "converges neither faster nor slower than %s (rank test p = %.2g)" % (tb, c["p"])
+        speed = "converges neither faster nor slower than %s (rank test %s)" % (tb, _p(c["p"]))
     else:
-        speed = "converges %s than %s (p = %.2g; a %s run is the faster of a pair with probability %.2f)" % (
-            "faster" if c["faster"] else "slower", tb, c["p"], ta, c["below"])
+        speed = "converges %s than %s (%s; a %s run is the faster of a pair with probability %.2f)" % (
+            "faster" if c["faster"] else "slower", tb, _p(c["p"]), ta, c["below"])
     if c["energy_diff"] is None:
         return speed + "; energy unknown"
     d, half = c["energy_diff"]
