@@ -839,7 +839,8 @@ def write_table(out_dir, results=None):
     columns = list(dict.fromkeys(c for row in rows for c in row))   # in order of first appearance
     table = pyarrow.Table.from_pydict({c: [row.get(c) for row in rows] for c in columns})
     sink = pyarrow.BufferOutputStream()
-    pyarrow.parquet.write_table(table, sink)
+    # zstd: the write-up commits these tables; 30 % smaller than the default snappy.
+    pyarrow.parquet.write_table(table, sink, compression="zstd", compression_level=9)
     paths.write_atomic(os.path.join(out_dir, TABLE), sink.getvalue().to_pybytes())
     return len(rows)
 
