@@ -476,9 +476,10 @@ def test_serial_reports_keep_what_a_result_takes_from_every_report():
     assert [(t["kind"], t["sent"]) for t in traffic] == [(1, 5), (0x41, 1), (0x80, 9)]
     every = [r for r in dump.decode_stream(stream, traffic_cls)[0] if r["am_type"] == traffic_cls.get_amType()]
     for evaluation in (False, True):
-        assert experiment.last_traffic_by_kind(traffic, evaluation) == \
-            tuple({k: {f: t[f] for f in messages.fields(traffic_cls) + ["kind"]} for k, t in part.items()}
-                  for part in experiment.last_traffic_by_kind(every, evaluation))
+        kept = experiment.last_traffic_by_kind(traffic, evaluation)
+        expected = [[(k, {f: t[f] for f in messages.fields(traffic_cls)}) for k, t in part.items()]
+                    for part in experiment.last_traffic_by_kind(every, evaluation)]
+        assert [list(part.items()) for part in kept] == expected     # in the same order too
 
 
 def test_a_sweep_keeps_a_compact_result_that_gives_the_same_row_and_summary(tmp_path):

@@ -93,7 +93,7 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert "hold 30 runs per learner and setting, not the protocol's 2,000" in text
     assert "| DVF | Setting 2 | 30 | 100.0 % [88.6, 100.0] | 500 " in text
     assert "| FMQ | Setting 2 | 30 | 0.0 % [0.0, 11.4] | not reached |" in text
-    assert "DVF converges faster than IL (p " in text and "spends less energy (-100 " in text
+    assert "DVF converges faster than IL (p " in text and "spends less energy (-100" in text, text[-1500:]
     assert "DVF converges neither faster nor slower than OptDRL" in text
     assert "DVF converges faster than FMQ" in text
     assert "- Setting 2: IL, DVF, OptDRL in every run; FMQ never." in text
@@ -140,6 +140,9 @@ def test_a_results_directory_that_is_a_file_is_refused_before_anything_runs(tmp_
 
 
 def test_the_write_up_states_small_intervals_and_p_values_as_they_are():
-    from drl.results import _half, _p
-    assert [_half(x) for x in (0, 0.0123, 0.95, 8.46, 34.4)] == ["0", "0.012", "0.95", "8.5", "34"]
+    from drl.results import _p, _with_half
+    assert [_with_half(3241.2271, h) for h in (0, 0.0123, 0.95, 0.996, 8.46, 9.96, 34.4)] == [
+        ("3,241", "0"), ("3,241.227", "0.012"), ("3,241.23", "0.95"), ("3,241.2", "1.0"), ("3,241.2", "8.5"),
+        ("3,241", "10"), ("3,241", "34")]
+    assert _with_half(-23.4, 0.00001) == ("-23.4000", "< 0.0001")
     assert [_p(p) for p in (0.0, 5e-324, 2.4e-9, 0.32)] == ["p < 1e-10", "p < 1e-10", "p = 2.4e-09", "p = 0.32"]

@@ -158,7 +158,7 @@ class _Terminal(io.StringIO):
 def test_progress_into_a_log_is_a_whole_line_a_minute_and_on_a_terminal_one_line_rewritten():
     t = [0.0]
     log = _Log()
-    bar = runner.Progress(10, True, out=log, every=60.0, clock_fn=lambda: t[0])
+    bar = runner.Progress(10, True, out=log, every=60.0, now_fn=lambda: t[0])
     for k in range(9):
         t[0] += 25.0                 # a run every 25 s: a line at 75, 150 and 225 s
         bar.update("run%d" % k)
@@ -171,12 +171,12 @@ def test_progress_into_a_log_is_a_whole_line_a_minute_and_on_a_terminal_one_line
     assert "\r" not in log.getvalue()
 
     term = _Terminal()
-    bar = runner.Progress(2, True, out=term, clock_fn=lambda: t[0])
+    bar = runner.Progress(2, True, out=term, now_fn=lambda: t[0])
     bar.update("a")
     bar.update("b")
     assert term.getvalue().count("\r\033[K") == 2 and term.getvalue().endswith("\n")
     quiet = _Log()
-    bar = runner.Progress(2, False, out=quiet, clock_fn=lambda: t[0])
+    bar = runner.Progress(2, False, out=quiet, now_fn=lambda: t[0])
     bar.update("a")
     bar.update("b")
     assert quiet.getvalue() == ""

@@ -39,7 +39,8 @@ def measure(sim_dir, tmp, motes, seconds, repeat):
 
 def lightgrid(repeat=3, iterations=60000, out=print):
     cores = os.cpu_count() or 1
-    protocol = 0.0        # seconds of simulation in the main sweep: every learner, 4 settings x 2,000 runs
+    from . import results
+    protocol = 0.0        # seconds of simulation in the protocol's main sweep
     for algorithm in experiment.algorithms():
         sim_dir = experiment.build(algorithm, "2")
         ram = memory.learner_ram(sim_dir)
@@ -59,11 +60,13 @@ def lightgrid(repeat=3, iterations=60000, out=print):
             out("%s_wall_seconds: %.4f" % (name, wall))
             out("%s_2000_runs_minutes_on_%d_cores: %.2f" % (name, cores, 2000 * wall / cores / 60))
             if channel == "ideal":
-                protocol += 4 * 2000 * wall
-    # The floor under the protocol's main sweep: its simulations alone, with
-    # Setting 2's run times for all four settings, before any process,
-    # decoding or scheduling cost (lightgrid results reports the whole).
-    out("lightgrid_main_sweep_simulation_hours_on_%d_cores: %.2f" % (cores, protocol / cores / 3600))
+                protocol += len(results.SETTINGS) * results.MAIN_RUNS * wall
+    if iterations == results.ITERATIONS:
+        # The floor under the protocol's main sweep: its simulations alone,
+        # Setting 2's run times standing for every setting's, before any
+        # process, decoding or scheduling cost (lightgrid results times the
+        # whole).
+        out("lightgrid_main_sweep_simulation_hours_on_%d_cores: %.2f" % (cores, protocol / cores / 3600))
     out("figures: medians over %d seeds" % repeat)
 
 

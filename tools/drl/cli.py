@@ -18,6 +18,14 @@ def fail(msg, code=2):
     sys.exit(code)
 
 
+def interrupted(e, out):
+    """Ctrl-C in a sweep (runner.Interrupted e): what is done, and exit 130.
+    On a terminal the progress line is still open: the message goes below it."""
+    print("%slightgrid: interrupted: %d of %d runs are done, their results in %s; the same command resumes "
+          "from there" % ("\n" if sys.stderr.isatty() else "", e.done, e.total, out), file=sys.stderr)
+    sys.exit(130)
+
+
 def probability(text):
     try:
         p = float(text)
@@ -183,9 +191,7 @@ def cmd_run(args):
         results = runner.run_all(runs, args.out, jobs=args.jobs, force=args.force,
                                  progress=not args.quiet, stats=stats)
     except runner.Interrupted as e:
-        print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "
-              "the same command resumes from there" % (e.done, e.total, args.out), file=sys.stderr)
-        sys.exit(130)
+        interrupted(e, args.out)
     except OSError as e:      # a full disk, say: the result files written are whole
         fail("cannot write results into %s: %s; the same command resumes from the runs already written"
              % (args.out, e.strerror or e))
@@ -257,9 +263,7 @@ def cmd_sweep(args):
                                   progress=not quiet, stats=stats, ship=args.ship,
                                   prepared=prepared)
     except runner.Interrupted as e:
-        print("\nlightgrid: interrupted: %d of %d runs are done, their results in %s; "
-              "the same command resumes from there" % (e.done, e.total, args.out), file=sys.stderr)
-        sys.exit(130)
+        interrupted(e, args.out)
     except sweep.SweepError as e:
         fail("%s; the runs finished before it are in %s" % (e, args.out), code=1)
     except OSError as e:

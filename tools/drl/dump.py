@@ -108,11 +108,10 @@ def read_rows(f, decoder, cls=None):
         for fr in decoder.feed(data):
             if fr.protocol == serial.PROTO_ACK:
                 continue
-            d = fr.data
-            if fr.dispatch != serial.DISPATCH_AM or len(d) < serial.AM_HEADER_LEN or \
-                    d[4] != len(d) - serial.AM_HEADER_LEN:
+            if not serial.holds_am_packet(fr):
                 decoder.stats.too_short += 1
                 continue
+            d = fr.data
             dest, src, _, group, kind = _AM_HEADER.unpack_from(d)
             payload = d[serial.AM_HEADER_LEN:]
             if kind == am_type and len(payload) == size:

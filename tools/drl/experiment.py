@@ -393,11 +393,10 @@ def serial_reports(data, status_cls, traffic_cls):
     for f in frames:
         if f.protocol == serial.PROTO_ACK:
             continue
-        d = f.data
-        if f.dispatch != serial.DISPATCH_AM or len(d) < serial.AM_HEADER_LEN or \
-                d[4] != len(d) - serial.AM_HEADER_LEN:
+        if not serial.holds_am_packet(f):
             stats.too_short += 1
             continue
+        d = f.data
         am_type, size = d[6], len(d) - serial.AM_HEADER_LEN
         if am_type == status_type:
             if size != status_size:
@@ -412,7 +411,7 @@ def serial_reports(data, status_cls, traffic_cls):
             values = unpack_traffic(d[serial.AM_HEADER_LEN:])
             last_traffic[values[kind_at]] = values
     final = None
-    if last_status:
+    if last_status is not None:
         decoded = messages.decoder(status_cls)(last_status[serial.AM_HEADER_LEN:])
         final = {k: decoded[k] for k in messages.fields(status_cls)}
     traffic = [dict(zip(traffic_names, v)) for v in last_traffic.values()]

@@ -206,21 +206,28 @@ def _median(frame):
 
 def _energy(frame):
     m, lo, hi = report.mean_interval(list(frame["energy_joules_total"]))
-    return "-" if math.isnan(m) else (format(int(round(m)), ",") + " J") + ("" if math.isnan(lo) else " ± %s" % _half(
-        (hi - lo) / 2))
+    if math.isnan(m):
+        return "-"
+    if math.isnan(lo):
+        return format(int(round(m)), ",") + " J"
+    value, half = _with_half(m, (hi - lo) / 2)
+    return "%s J ± %s" % (value, half)
 
 
-def _half(x):
-    """An interval's half-width: whole above 10, two significant digits
-    below (a deterministic room's energies differ by hundredths of a joule
-    from run to run, which "0.0" hid)."""
-    if x >= 10:
-        return "%.0f" % x
-    if x >= 1:
-        return "%.1f" % x
-    if x < 0.0001:
-        return "0" if x == 0 else "< 0.0001"
-    return ("%.5f" % float("%.2g" % x)).rstrip("0")
+def _with_half(value, half):
+    """A value and its interval's half-width, both to the half-width's
+    precision: whole at 10 and above, a tenth from 1, two significant
+    digits below (a deterministic room's energies differ by hundredths of a
+    joule from run to run)."""
+    if half >= 9.95 or half == 0:
+        decimals = 0
+    elif half >= 0.995:
+        decimals = 1
+    else:
+        decimals = min(4, 1 - math.floor(math.log10(half)))
+        half = float("%.2g" % half)
+    text = "%.*f" % (decimals, half) if half >= 0.0001 or half == 0 else "< 0.0001"
+    return format(value, ",.%df" % decimals), text
 
 
 def _p(p):
@@ -255,7 +262,8 @@ def _phrase(c, a, b):
         return speed + "; energy unknown"
     d, half = c["energy_diff"]
     verdict = "less" if d + half < 0 else "more" if d - half > 0 else "no clearly different"
-    return speed + "; spends %s energy (%+.0f ± %s J a run)" % (verdict, d, _half(half))
+    value, half_text = _with_half(d, half)
+    return speed + "; spends %s energy (%s%s ± %s J a run)" % (verdict, "+" if d >= 0 else "", value, half_text)
 
 
 def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):

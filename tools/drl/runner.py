@@ -31,18 +31,18 @@ class Progress:
     running under nohup) a whole line every `every` seconds, so the log
     says how far a long sweep is without a line per run."""
 
-    def __init__(self, total, enabled, out=sys.stderr, note="", every=60.0, clock_fn=time.monotonic):
+    def __init__(self, total, enabled, out=sys.stderr, note="", every=60.0, now_fn=time.monotonic):
         self.total, self.enabled, self.out, self.note = total, enabled, out, note
-        self.every, self.clock = every, clock_fn
+        self.every, self.now = every, now_fn
         self.rewrite = enabled and hasattr(out, "isatty") and out.isatty()
         self.done = 0
-        self.start = self.last = clock_fn()
+        self.start = self.last = now_fn()
 
     def update(self, name):
         self.done += 1
         if not self.enabled:
             return
-        now = self.clock()
+        now = self.now()
         if not self.rewrite and now - self.last < self.every and self.done < self.total:
             return
         self.last = now
@@ -67,10 +67,11 @@ def plan(runs, out_dir, force=False, prepared=None):
     """Each configuration prepared once (experiment.prepare: built, hashed;
     or taken from `prepared`, {experiment.config_of key: build}, when the
     caller has just prepared it), and the runs sorted by what their result
-    files hold: (compact results (experiment.compact) by name of the
-    current ones, [(name, path, params, build) to run], counts) with counts {"reused", "rerun", "new"}: rerun
-    counts the stale results (another build's or parameters') and, with
-    force, the current ones too. A run whose result file is gone but whose
+    files hold. Returns (current, todo, counts): current, the compact
+    results (experiment.compact) of the runs already done, by name; todo,
+    [(name, path, params, build)] to run; counts, {"reused", "rerun",
+    "new"}, where rerun counts the stale results (another build's or
+    parameters') and, with force, the current ones too. A run whose result file is gone but whose
     row is in out_dir's runs.parquet is read from the row
     (experiment.cached), so a table alone, e.g. a copy of the one
     docs/results/ holds, is a cache of its own."""

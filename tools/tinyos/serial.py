@@ -211,6 +211,13 @@ def decode_frames(data):
     return frames, d.stats
 
 
+def holds_am_packet(f):
+    """Whether data frame f holds one whole AM packet, the test parse_am
+    makes, without building it (for readers that go through thousands)."""
+    d = f.data
+    return f.dispatch == DISPATCH_AM and len(d) >= AM_HEADER_LEN and d[4] == len(d) - AM_HEADER_LEN
+
+
 def parse_am(f):
     """The AM packet in a data frame, or ValueError naming what is wrong."""
     if f.dispatch != DISPATCH_AM:
