@@ -74,12 +74,15 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
         ("dvf", "2", "deterministic", 0.2, None, 500, 3000.0, 30),
         ("il", "2", "deterministic", 0.2, None, 5000, 3100.0, 30),
         ("optdrl", "2", "deterministic", 0.2, None, 500, 3000.0, 30),
-        ("fmq", "2", "deterministic", 0.2, None, None, 3000.0, 30)])
+        ("fmq", "2", "deterministic", 0.2, None, None, 3000.0, 30),
+        ("cql", "2", "deterministic", 0.2, None, 1000, 9000.0, 30)])
     fake_runs(template, dirs["rho"], [("il", "2", "full", r, None, 1000 if r < 0.3 else None, 3000.0, 5)
                                       for r in results.RHOS])
     fake_runs(template, dirs["sensitivity"], [
         ("dvf", "2", "deterministic", 0.2, {"DRL_GAMMA16": "58982"}, None, 3000.0, 10),
-        ("il", "2", "deterministic", 0.2, {"DRL_ALPHA_SHIFT": "6"}, 1000, 3000.0, 10)])
+        ("il", "2", "deterministic", 0.2, {"DRL_ALPHA_SHIFT": "6"}, 1000, 3000.0, 10),
+        ("cql", "2", "deterministic", 0.2, {"DRL_CQL_ALPHA_SHIFT": "3"}, 500, 9000.0, 10),
+        ("cql", "2", "deterministic", 0.2, {"DRL_CQL_ALPHA_SHIFT": "6"}, None, 9000.0, 10)])
     doc = tmp_path / "results.md"
     (tmp_path / "fig" / "rho").mkdir(parents=True)
     (tmp_path / "fig" / "rho" / "convergence-of-runs-gone.png").write_bytes(b"old")
@@ -96,7 +99,7 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert "DVF converges faster than IL (p " in text and "spends less energy (-100" in text, text[-1500:]
     assert "DVF converges neither faster nor slower than OptDRL" in text
     assert "DVF converges faster than FMQ" in text
-    assert "- Setting 2: IL, DVF, OptDRL in every run; FMQ never." in text
+    assert "- Setting 2: IL, DVF, OptDRL, CQL in every run; FMQ never." in text
     row = [l for l in text.splitlines() if l.startswith("| IL | ") and "(n=5)" in l][0]
     assert row.count("100.0 %") == 3 and row.count("0.0 % [0.0, 43.4] (n=5)") == 2     # rho 0, 0.1, 0.2; 0.3, 0.4
     # The default value's point is the main sweep's first side_runs seeds of the same build.
@@ -105,6 +108,11 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert "| learning rate alpha (floor) | IL | 1/8: 100.0 % [56.6, 100.0], median 5,000 (n=5) | " \
         "1/64: 100.0 % [72.2, 100.0], median 1,000 (n=10) |" in text
     assert "learning rate alpha (floor) | DVF" not in text          # no run of DVF at another alpha
+    # CQL's alpha is a constant 1/32: neither column is its default build, which the note gives.
+    assert "| learning rate alpha (floor) | CQL | 1/8: 100.0 % [72.2, 100.0], median 500 (n=10) | " \
+        "1/64: 0.0 % [0.0, 27.8], median not reached (n=10) |" in text
+    assert "CQL, learning rate alpha (floor): its default build's value is 1/32, in neither column; there " \
+        "100.0 % [56.6, 100.0], median 1,000 (n=5)." in text
     sens = (tmp_path / "fig" / "sensitivity" / "report.md").read_text()
     assert "the main sweep's first 5 seeds of Setting 2 (the learners' default builds)" in sens
     assert "| DVF | default 32768 (0.5) | 5 |" in sens and "| DVF | 58982 (0.9) | 10 |" in sens
@@ -115,7 +123,7 @@ def test_the_write_up_states_what_the_runs_say(tmp_path, template):
     assert str(tmp_path / "fig" / "main" / "runs.parquet") in written
     fresh = str(tmp_path / "again" / "main")
     archive = str(tmp_path / "fig" / "main" / "runs.parquet")
-    assert results.seed_from_archive(fresh, archive) == len(main_rows) == 120
+    assert results.seed_from_archive(fresh, archive) == len(main_rows) == 150
     assert experiment.read_table(fresh) == main_rows and os.listdir(fresh) == ["runs.parquet"]
     assert results.seed_from_archive(fresh, archive) == 0
     assert results.seed_from_archive(str(tmp_path / "again" / "rho"), str(tmp_path / "none.parquet")) == 0

@@ -362,7 +362,7 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
                 "Runs converged by the end; rho 0 is the deterministic room (the main sweep's first seeds).", ""]
         report._md_table_to(out, ["learner", "rho 0"] + ["rho %g" % r for r in RHOS], rho_rows)
 
-    sens_rows = []
+    sens_rows, sens_notes = [], []
     if "sensitivity" in dirs:
         import pandas
         sens = pandas.concat([tables["sensitivity"], base], ignore_index=True)
@@ -377,11 +377,20 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
                     cells.append("%s: %s, median %s (n=%d)" % (label(int(v)), _share(h), _median(h).split(" (")[0],
                                                                len(h)))
                 sens_rows.append(cells)
+                default = learners.get(a).defaults.get(study)
+                if default is not None and str(default) not in values.split(","):
+                    # CQL's constant alpha (1/32): both columns are away from its default.
+                    h = _at(g, study, names, default)
+                    sens_notes.append("%s, %s: its default build's value is %s, in neither column; there %s, "
+                                      "median %s (n=%d)." % (learners.get(a).title, title, label(default), _share(h),
+                                                             _median(h).split(" (")[0], len(h)))
         out += ["## Sensitivity, Setting %s, deterministic room" % SIDE_SETTING, "",
                 "One parameter changed at a time from the learners' defaults; runs converged and median "
                 "iterations to converge at each value. A learner's default value is its default build, so its "
                 "runs there are %s." % reused, ""]
         report._md_table_to(out, ["parameter", "learner", "first value", "second value"], sens_rows)
+        if sens_notes:
+            out += sens_notes + [""]
 
     out += ["## What the numbers say", "", "Who reaches the optimum (converged by the end), by setting:", ""] + \
         reach + [""]
