@@ -282,3 +282,10 @@ def test_runs_with_evaluation_phases_report_the_final_phase(tmp_path):
     assert float(row["final_evaluation_optimal_percent"]) == pytest.approx(100.0 * optimal / 3)
     assert float(row["final_evaluation_optimal_ci_low"]) <= float(row["final_evaluation_optimal_percent"]) \
         <= float(row["final_evaluation_optimal_ci_high"])
+
+
+def test_a_share_that_is_not_all_or_none_never_reads_100_or_0():
+    assert report._pct_ci(1999, 2000, unit=" %") == "99.95 % [99.7, 100.0]"
+    assert report._pct_ci(2000, 2000, unit=" %") == "100.0 % [99.8, 100.0]"
+    assert report._pct_ci(1, 20000).startswith("0.01 [")     # 0.005 %, not 0.0
+    assert report._pct_ci(0, 5) == "0.0 [0.0, 43.4]" and report._pct_ci(0, 0) == "-"

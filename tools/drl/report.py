@@ -529,8 +529,14 @@ def _fmt(v, fmt="%.1f"):
 
 
 def _pct_ci(k, n, unit=""):
+    if not n:
+        return "-"
     lo, hi = wilson(k, n)
-    return "%.1f%s [%.1f, %.1f]" % (100.0 * k / n, unit, 100 * lo, 100 * hi) if n else "-"
+    # A share that is not all or none never reads 100.0 or 0.0: 1,999 of 2,000 is 99.95.
+    decimals = 1
+    while 0 < k < n and decimals < 4 and round(100.0 * k / n, decimals) in (0.0, 100.0):
+        decimals += 1
+    return "%.*f%s [%.1f, %.1f]" % (decimals, 100.0 * k / n, unit, 100 * lo, 100 * hi)
 
 
 def _mean_ci(m, scale=100.0, fmt="%.1f"):
