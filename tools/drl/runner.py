@@ -82,14 +82,16 @@ def plan(runs, out_dir, force=False, prepared=None):
             builds[key] = experiment.prepare(*key)
     results, todo = {}, []
     counts = {"reused": 0, "rerun": 0, "new": 0}
-    try:
-        table = experiment.read_table(out_dir)   # its rows stand in for result files that are gone
-    except experiment.ExperimentError:
-        table = {}                               # unreadable: the files alone say what is done
+    table = None      # read when a run's file is missing: the protocol's table is a gigabyte as dicts
     for p in runs:
         name = experiment.run_name(p)
         path = os.path.join(out_dir, name + ".json")
         b = builds[experiment.config_of(p)]
+        if table is None and not os.path.exists(path):
+            try:
+                table = experiment.read_table(out_dir)   # its rows stand in for result files that are gone
+            except experiment.ExperimentError:
+                table = {}                               # unreadable: the files alone say what is done
         state, done = experiment.cached(path, p, b["hash"], table)
         if state == "current" and not force:
             results[name] = experiment.compact(done)
