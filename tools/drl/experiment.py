@@ -791,18 +791,37 @@ def compact(result):
     return result_from_row(table_row(result, None))
 
 
-def read_table(out_dir):
-    """{result file name: row} of out_dir's runs.parquet; {} when there is
-    none; ExperimentError when it is not a readable table."""
+def read_table(out_dir, wanted=None):
+    """{result file name: row} of out_dir's runs.parquet (only the rows
+    whose file name `wanted` accepts, when given: the others never become
+    dicts, which for the protocol's 80,000 rows would be over a gigabyte);
+    {} when there is none; ExperimentError when it is not a readable table."""
     path = os.path.join(out_dir, TABLE)
     if not os.path.isfile(path):
         return {}
+    import pyarrow
     import pyarrow.parquet
     try:
-        rows = pyarrow.parquet.read_table(path).to_pylist()
+        table = pyarrow.parquet.read_table(path)
+        files = table.column("file").to_pylist()
     except Exception as e:              # pyarrow's errors have no common base class
         raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
-    return {r["file"]: r for r in rows if r.get("file")}
+    if wanted is not None:
+        table = table.take(pyarrow.array([i for i, f in enumerate(files) if f and wanted(f)], type=pyarrow.int64()))
+    return {r["file"]: r for r in table.to_pylist() if r.get("file")}
+
+
+def table_files(out_dir):
+    """The result file names out_dir's runs.parquet has rows for, read from
+    its file column alone; ExperimentError as read_table."""
+    path = os.path.join(out_dir, TABLE)
+    if not os.path.isfile(path):
+        return set()
+    import pyarrow.parquet
+    try:
+        return {f for f in pyarrow.parquet.read_table(path, columns=["file"]).column("file").to_pylist() if f}
+    except Exception as e:              # pyarrow's errors have no common base class
+        raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
 
 
 def is_result_name(name):
@@ -818,10 +837,6 @@ def write_table(out_dir, results=None):
     import pyarrow
     import pyarrow.parquet
     results = dict(results or {})
-    try:
-        kept = read_table(out_dir)
-    except ExperimentError:
-        kept = {}                        # an unreadable table is rewritten from the files
     for name in sorted(os.listdir(out_dir)):
         if is_result_name(name) and name not in results:
             try:
@@ -831,17 +846,30 @@ def write_table(out_dir, results=None):
                 continue
             if isinstance(r, dict) and "params_hash" in r:
                 results[name] = r
+    try:
+        kept = read_table(out_dir, wanted=lambda name: name not in results and
+                          not os.path.exists(os.path.join(out_dir, name)))
+    except ExperimentError:
+        kept = {}                        # an unreadable table is rewritten from the files
     for name, row in kept.items():
-        if name not in results and not os.path.exists(os.path.join(out_dir, name)):
-            results[name] = result_from_row(row)
-    rows = [table_row(results[n], n) for n in sorted(results)]
-    columns = list(dict.fromkeys(c for row in rows for c in row))   # in order of first appearance
-    table = pyarrow.Table.from_pydict({c: [row.get(c) for row in rows] for c in columns})
+        results[name] = result_from_row(row)
+    # Column by column, a row at a time (80,000 rows as dicts would be a
+    # gigabyte); columns in order of first appearance, None where a row has none.
+    columns = {}
+    for i, name in enumerate(sorted(results)):
+        for c, v in table_row(results[name], name).items():
+            if c not in columns:
+                columns[c] = [None] * i
+            columns[c].append(v)
+        for values in columns.values():
+            if len(values) == i:
+                values.append(None)
+    table = pyarrow.Table.from_pydict(columns)
     sink = pyarrow.BufferOutputStream()
     # zstd: the write-up commits these tables; 30 % smaller than the default snappy.
     pyarrow.parquet.write_table(table, sink, compression="zstd", compression_level=9)
     paths.write_atomic(os.path.join(out_dir, TABLE), sink.getvalue().to_pybytes())
-    return len(rows)
+    return len(results)
 
 
 def summarize(results, optimal):

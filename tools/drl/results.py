@@ -70,16 +70,18 @@ def seed_from_archive(d, archive):
     table (the copy write() keeps beside the write-up) whose runs d has no
     record of: the sweep reads them as results (runner.plan) where they are
     current, and runs again what they are not. Returns how many it added."""
-    rows = experiment.read_table(os.path.dirname(archive)) if os.path.isfile(archive) else {}
+    if not os.path.isfile(archive):
+        return 0
+    try:
+        known = experiment.table_files(d)
+    except experiment.ExperimentError:
+        known = set()                      # unreadable: write_table makes it again from the files
+    rows = experiment.read_table(os.path.dirname(archive), wanted=lambda n: n not in known and
+                                 not os.path.exists(os.path.join(d, n)))
     if not rows:
         return 0
     os.makedirs(d, exist_ok=True)
-    try:
-        known = experiment.read_table(d)
-    except experiment.ExperimentError:
-        known = {}                         # unreadable: write_table makes it again from the files
-    add = {n: experiment.result_from_row(r) for n, r in rows.items()
-           if n not in known and not os.path.exists(os.path.join(d, n))}
+    add = {n: experiment.result_from_row(r) for n, r in rows.items()}
     if add:
         experiment.write_table(d, add)
     return len(add)

@@ -82,14 +82,15 @@ def plan(runs, out_dir, force=False, prepared=None):
             builds[key] = experiment.prepare(*key)
     results, todo = {}, []
     counts = {"reused": 0, "rerun": 0, "new": 0}
-    table = None      # read when a run's file is missing: the protocol's table is a gigabyte as dicts
+    table = None      # the rows of runs whose files are gone, read at the first such run
     for p in runs:
         name = experiment.run_name(p)
         path = os.path.join(out_dir, name + ".json")
         b = builds[experiment.config_of(p)]
         if table is None and not os.path.exists(path):
-            try:
-                table = experiment.read_table(out_dir)   # its rows stand in for result files that are gone
+            try:                                         # their rows stand in for them
+                table = experiment.read_table(out_dir, wanted=lambda n: not os.path.exists(
+                    os.path.join(out_dir, n)))
             except experiment.ExperimentError:
                 table = {}                               # unreadable: the files alone say what is done
         state, done = experiment.cached(path, p, b["hash"], table)
