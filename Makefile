@@ -7,7 +7,7 @@
 #   make test    run the test suite (TEST_JOBS=N workers; one per core by default)
 #   make test-quick  the suite less its long statistical and chip runs (-m 'not slow')
 #   make bench   simulator speed figures (light-grid runs, events per second)
-#   make results the thesis's protocol and docs/results.md (hours for what is not in docs/results/*/runs.parquet; RUNS=1000 for a sample)
+#   make results the thesis's protocol and docs/results.md (hours for what is not in docs/results/*/runs.parquet; RUNS=200 for a sample)
 #   make clean   remove build outputs
 
 KNOWN_GOALS := all deps sim mica2 test test-quick bench results clean help
