@@ -791,22 +791,33 @@ def compact(result):
     return result_from_row(table_row(result, None))
 
 
+def _parquet(out_dir, columns=None):
+    """out_dir's runs.parquet as a pyarrow table (only `columns`, when
+    given); None when there is none; ExperimentError when it is not a
+    readable table."""
+    path = os.path.join(out_dir, TABLE)
+    if not os.path.isfile(path):
+        return None
+    import pyarrow.parquet
+    try:
+        table = pyarrow.parquet.read_table(path, columns=columns)
+        table.column("file")
+    except Exception as e:              # pyarrow's errors have no common base class
+        raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
+    return table
+
+
 def read_table(out_dir, wanted=None):
     """{result file name: row} of out_dir's runs.parquet (only the rows
     whose file name `wanted` accepts, when given: the others never become
     dicts, which for the protocol's 80,000 rows would be over a gigabyte);
     {} when there is none; ExperimentError when it is not a readable table."""
-    path = os.path.join(out_dir, TABLE)
-    if not os.path.isfile(path):
+    table = _parquet(out_dir)
+    if table is None:
         return {}
-    import pyarrow
-    import pyarrow.parquet
-    try:
-        table = pyarrow.parquet.read_table(path)
-        files = table.column("file").to_pylist()
-    except Exception as e:              # pyarrow's errors have no common base class
-        raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
     if wanted is not None:
+        import pyarrow
+        files = table.column("file").to_pylist()
         table = table.take(pyarrow.array([i for i, f in enumerate(files) if f and wanted(f)], type=pyarrow.int64()))
     return {r["file"]: r for r in table.to_pylist() if r.get("file")}
 
@@ -814,14 +825,8 @@ def read_table(out_dir, wanted=None):
 def table_files(out_dir):
     """The result file names out_dir's runs.parquet has rows for, read from
     its file column alone; ExperimentError as read_table."""
-    path = os.path.join(out_dir, TABLE)
-    if not os.path.isfile(path):
-        return set()
-    import pyarrow.parquet
-    try:
-        return {f for f in pyarrow.parquet.read_table(path, columns=["file"]).column("file").to_pylist() if f}
-    except Exception as e:              # pyarrow's errors have no common base class
-        raise ExperimentError("%s is not a readable Parquet table (%s)" % (path, str(e).splitlines()[0]))
+    table = _parquet(out_dir, columns=["file"])
+    return set() if table is None else {f for f in table.column("file").to_pylist() if f}
 
 
 def is_result_name(name):
