@@ -81,10 +81,8 @@ def seed_from_archive(d, archive):
     if not rows:
         return 0
     os.makedirs(d, exist_ok=True)
-    add = {n: experiment.result_from_row(r) for n, r in rows.items()}
-    if add:
-        experiment.write_table(d, add)
-    return len(add)
+    experiment.write_table(d, {n: experiment.result_from_row(r) for n, r in rows.items()})
+    return len(rows)
 
 
 def run(out_root, main_runs=MAIN_RUNS, side_runs=SIDE_RUNS, iterations=ITERATIONS, workers=None,
@@ -206,6 +204,11 @@ def _median(frame):
     return ("not reached" if med == math.inf else format(int(med), ",")) + iqr
 
 
+def _point(frame):
+    """A sensitivity point's runs: converged share, median, sample size."""
+    return "%s, median %s (n=%d)" % (_share(frame), _median(frame).split(" (")[0], len(frame))
+
+
 def _energy(frame):
     m, lo, hi = report.mean_interval(list(frame["energy_joules_total"]))
     if math.isnan(m):
@@ -216,11 +219,11 @@ def _energy(frame):
     return "%s J ± %s" % (value, half)
 
 
-def _with_half(value, half):
+def _with_half(value, half, sign=""):
     """A value and its interval's half-width, both to the half-width's
     precision: whole at 10 and above, a tenth from 1, two significant
     digits below (a deterministic room's energies differ by hundredths of a
-    joule from run to run)."""
+    joule from run to run); sign "+" gives the value's sign either way."""
     if half >= 9.95 or half == 0:
         decimals = 0
     elif half >= 0.995:
@@ -229,7 +232,7 @@ def _with_half(value, half):
         decimals = min(4, 1 - math.floor(math.log10(half)))
         half = float("%.2g" % half)
     text = "%.*f" % (decimals, half) if half >= 0.0001 or half == 0 else "< 0.0001"
-    return format(value, ",.%df" % decimals), text
+    return format(value, "%s,.%df" % (sign, decimals)), text
 
 
 def _p(p):
@@ -264,8 +267,7 @@ def _phrase(c, a, b):
         return speed + "; energy unknown"
     d, half = c["energy_diff"]
     verdict = "less" if d + half < 0 else "more" if d - half > 0 else "no clearly different"
-    value, half_text = _with_half(d, half)
-    return speed + "; spends %s energy (%s%s ± %s J a run)" % (verdict, "+" if d >= 0 else "", value, half_text)
+    return speed + "; spends %s energy (%s ± %s J a run)" % ((verdict,) + _with_half(d, half, sign="+"))
 
 
 def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
@@ -375,17 +377,13 @@ def write(dirs, doc, figures_dir, side_runs=SIDE_RUNS, with_memory=True):
                     continue
                 cells = [title, learners.get(a).title]
                 for v in values.split(","):
-                    h = _at(g, study, names, int(v))
-                    cells.append("%s: %s, median %s (n=%d)" % (label(int(v)), _share(h), _median(h).split(" (")[0],
-                                                               len(h)))
+                    cells.append("%s: %s" % (label(int(v)), _point(_at(g, study, names, int(v)))))
                 sens_rows.append(cells)
                 default = learners.get(a).defaults.get(study)
                 if default is not None and str(default) not in values.split(","):
                     # CQL's constant alpha (1/32): both columns are away from its default.
-                    h = _at(g, study, names, default)
-                    sens_notes.append("%s, %s: its default build's value is %s, in neither column; there %s, "
-                                      "median %s (n=%d)." % (learners.get(a).title, title, label(default), _share(h),
-                                                             _median(h).split(" (")[0], len(h)))
+                    sens_notes.append("%s, %s: its default build's value is %s, in neither column; there %s." % (
+                        learners.get(a).title, title, label(default), _point(_at(g, study, names, default))))
         out += ["## Sensitivity, Setting %s, deterministic room" % SIDE_SETTING, "",
                 "One parameter changed at a time from the learners' defaults; runs converged and median "
                 "iterations to converge at each value. A learner's default value is its default build, so its "
