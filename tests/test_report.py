@@ -289,3 +289,11 @@ def test_a_share_that_is_not_all_or_none_never_reads_100_or_0():
     assert report._pct_ci(2000, 2000, unit=" %") == "100.0 % [99.8, 100.0]"
     assert report._pct_ci(1, 20000).startswith("0.01 [")     # 0.005 %, not 0.0
     assert report._pct_ci(0, 5) == "0.0 [0.0, 43.4]" and report._pct_ci(0, 0) == "-"
+
+
+def test_a_report_names_its_table_from_the_checkout_not_the_machine(tmp_path):
+    from drl import paths
+    assert report._shown(os.path.join(paths.ROOT, "results", "protocol", "main", "runs.parquet")) == \
+        os.path.join("results", "protocol", "main", "runs.parquet")
+    assert report._shown(str(tmp_path / "runs.parquet")) == str(tmp_path / "runs.parquet")     # outside: as it is
+    assert report._shown(paths.ROOT + "-other/runs.parquet") == paths.ROOT + "-other/runs.parquet"

@@ -13,7 +13,7 @@ import os
 import re
 import subprocess
 
-from . import chip, experiment, learners, memory, simrun, testbed
+from . import chip, experiment, learners, memory, paths, simrun, testbed
 
 
 SUMMARY_KEYS = ("algorithm", "setting", "environment", "runs", "iterations", "converged_fraction")
@@ -240,6 +240,13 @@ def _first_line(e):
     return text.splitlines()[0] if text else type(e).__name__
 
 
+def _shown(path):
+    """A path as a report names it: from the checkout's top when inside it,
+    so a committed report does not carry the machine's directories."""
+    path = os.path.abspath(path)
+    return os.path.relpath(path, paths.ROOT) if path.startswith(paths.ROOT + os.sep) else path
+
+
 def load_runs(out_dir):
     """(runs, source): the per-run table as a pandas DataFrame, from
     runs.parquet, else from the result files; (None, summaries) when the
@@ -253,7 +260,7 @@ def load_runs(out_dir):
             runs = pandas.read_parquet(table)
         except Exception as e:              # pyarrow's errors have no common base class
             raise ReportError("%s is not a readable Parquet table (%s)" % (table, _first_line(e)))
-        source = table
+        source = _shown(table)
     else:
         results = []
         for name in names:
@@ -270,7 +277,7 @@ def load_runs(out_dir):
             summaries = load_summaries(out_dir)
             return None, summaries
         runs = pandas.DataFrame(results)
-        source = "%d result files in %s" % (len(results), out_dir)
+        source = "%d result files in %s" % (len(results), _shown(out_dir))
     missing = [c for c in REQUIRED if c not in runs.columns]
     if missing:
         raise ReportError("%s has no column %s: not a table `lightgrid run` wrote" % (source, ", ".join(missing)))
